@@ -405,3 +405,24 @@ def test_review_d23_corrupt_data_fails_the_build_naming_file_line_column(tmp_pat
     assert "notebook 02_models_fig01_02.ipynb failed in cell" in result.stderr
     assert (f"DataFileError: models.csv: line {line}, column 'value': '0.66O' is not a number "
             f"(key 'model1.bluntness')") in result.stderr
+
+
+# P01 as the review ran it: plain papermill, outside our build, with -p fast no
+@pytest.mark.parametrize("value, rows, error", [
+    ("no", 801, None),              # the text "no" is False, as through the build
+    ("yes", 121, None),
+    ("maybe", None, "parameter 'fast' of this notebook is a bool; got 'maybe'"),
+])
+def test_P01_plain_papermill_types_fast(tmp_path, value, rows, error):
+    out = tmp_path / "out.ipynb"
+    command = [sys.executable, "-m", "papermill", "--cwd", str(ROOT / "notebooks"),
+               str(ROOT / "notebooks" / "01_cpmax.ipynb"), str(out), "-p", "fast", value]
+    env = dict(os.environ, TRAILBLAZER_BUILD_DIR=str(tmp_path / "build"))
+    result = subprocess.run(command, capture_output=True, text=True, env=env, timeout=300)
+    if error is None:
+        assert result.returncode == 0, result.stderr[-3000:]
+        csv = tmp_path / "build" / "figures" / "cpmax.csv"
+        assert csv.read_text().count("\n") == rows      # the review's wc -l: 801 full, 121 fast
+    else:
+        assert result.returncode != 0
+        assert error in result.stderr, result.stderr[-3000:]

@@ -315,9 +315,16 @@ def test_unwritable_output_is_refused_before_the_run(tmp_path, capsys, review_id
 
 
 @pytest.mark.skipif(not Path("/dev/full").exists(), reason="no /dev/full")
-def test_O5_full_device_gives_rc4_and_a_message(tmp_path, capsys):
-    assert simulate_command(_write(tmp_path, FAST), "/dev/full", progress=False) == 4
-    assert "could not be written: No space left on device" in capsys.readouterr().err
+def test_O5_full_device_is_refused_before_the_run(tmp_path, capsys):
+    """A device that takes no bytes is found before the run, so no computed result is lost."""
+    assert simulate_command(_write(tmp_path, FAST), "/dev/full") == 2
+    err = capsys.readouterr().err
+    assert "/dev/full: cannot be written: No space left on device" in err, err
+    assert PROGRESS not in err          # refused before any integration step
+
+
+def test_null_device_is_still_a_valid_output(tmp_path):
+    assert simulate_command(_write(tmp_path, FAST), "/dev/null", progress=False) == 0
 
 
 def test_output_is_replaced_atomically(tmp_path, capsys):

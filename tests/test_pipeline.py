@@ -118,3 +118,4 @@ def test_figures_index_links_exist(fast_build):
     assert len(links) >= 20
     missing = [link for link in links if not (fast_build / "html" / link).is_file()]
     assert not missing, f"figures.md links to files the build does not publish: {missing}"
+

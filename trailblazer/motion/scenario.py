@@ -431,6 +431,7 @@ def check_output_path(output_path, scenario_path=None) -> Path:
     if out.is_dir():
         raise OutputError(f"output {out} is a directory; give a file path")
     if out.exists() and not out.is_file():
+        _probe_device(out)
         return out      # a device or pipe (e.g. /dev/stdout): written in place, not replaced
     parent = out.parent
     for ancestor in (parent, *parent.parents):
@@ -451,6 +452,28 @@ def check_output_path(output_path, scenario_path=None) -> Path:
     os.close(probe)
     os.unlink(name)
     return out
+
+
+def _probe_device(out):
+    """Open a device or pipe for writing and write zero bytes: refuses e.g. ``/dev/full``.
+
+    A zero-length write puts nothing in the stream (``/dev/null``, ``/dev/stdout``, a pipe)
+    but still reaches the device's write handler, which for ``/dev/full`` fails with ENOSPC.
+    """
+    try:
+        handle = os.open(out, os.O_WRONLY | os.O_NONBLOCK)
+    except OSError as exc:
+        raise OutputError(f"output {out}: cannot be opened for writing: "
+                          f"{exc.strerror or exc}") from None
+    try:
+        os.write(handle, b"")
+    except BlockingIOError:
+        pass            # a pipe nobody reads yet: writable once the run has output
+    except OSError as exc:
+        raise OutputError(f"output {out}: cannot be written: {exc.strerror or exc} "
+                          "(checked before the run)") from None
+    finally:
+        os.close(handle)
 
 
 def _new_file_mode(path):

@@ -7,6 +7,10 @@ one, else by the literal default (``fast = False`` is a bool, ``mach = 6.8`` a f
 value that does not parse as that type is refused, naming the parameter, the notebook, the
 type and the value.
 
+A notebook run by plain papermill, outside the build, gets the text instead; each notebook
+therefore passes its parameters through :func:`typed` first, which parses text by the same
+rules and refuses any other type.
+
 After execution, :func:`show_effective_parameters` writes the values the notebook ran with
 into its visible parameters cell, so a fast book does not read ``fast = False``.
 """
@@ -18,7 +22,7 @@ import math
 from pathlib import Path
 
 __all__ = ["ParameterError", "declared_parameters", "parse_value", "resolve_parameters",
-           "show_effective_parameters", "BUILD_SET"]
+           "show_effective_parameters", "typed", "BUILD_SET"]
 
 #: Parameters the build sets itself: name -> why a user cannot set them with ``-p``.
 BUILD_SET = {"interactive": "the build runs notebooks headless (interactive = False)"}
@@ -100,6 +104,32 @@ def parse_value(name: str, text: str, kind: type | None, notebook: str):
             raise ParameterError(f"{where} must be finite; got {text!r}")
         return value
     return text
+
+
+def typed(name: str, value, kind: type, notebook: str = "this notebook"):
+    """Return parameter ``name`` as a ``kind``: text parsed as by ``-p``, anything else checked.
+
+    For a notebook run by plain ``papermill ... -p fast no``, which injects the string
+    ``"no"``; the build already passes typed values, which go through unchanged. A bool
+    parameter also takes the ints 0 and 1 (papermill parses ``-p fast 0`` as an int).
+
+    Raises
+    ------
+    ParameterError
+        Naming the parameter, the notebook, the declared type and the value.
+    """
+    if isinstance(value, str) and kind is not str:
+        return parse_value(name, value, kind, notebook)
+    if kind is bool and not isinstance(value, bool) and value in (0, 1):
+        return bool(value)
+    if kind is float and isinstance(value, int) and not isinstance(value, bool):
+        value = float(value)
+    if not isinstance(value, kind) or (kind is int and isinstance(value, bool)):
+        raise ParameterError(f"parameter {name!r} of {notebook} is a {kind.__name__}; got "
+                             f"{value!r} (a {type(value).__name__})")
+    if kind is float and not math.isfinite(value):
+        raise ParameterError(f"parameter {name!r} of {notebook} must be finite; got {value!r}")
+    return value
 
 
 def resolve_parameters(notebooks: list[Path], pairs: list[tuple[str, str]], *,
