@@ -20,12 +20,16 @@ readings of what the note left unreadable. The entry is a JSON object::
       "low": <number>, "high": <number>,           # optional: range of our value
       "note_inside": true,                         # optional: the note's value in [low, high]
       "reproducing_readings": ["<label>", ...],    # optional: the study's own judgement
+      "undefined_readings": ["<label>", ...],      # optional: readings that give no value
       "comment": "<text>"                          # optional
     }
 
 Each reading's value has the same type as the claim's result (a number, a ``[low, high]``
 band for ``brackets``, a list for ``any:``/``all:``/``none:``, a string or bool for
-``equal``). The scorecard applies the claim's own tolerance to every value, so the study
+``equal``). A reading listed in ``undefined_readings`` gives no value at all (e.g. a
+motion run whose envelope never narrows has no neck): it counts as not reproducing the
+claim, as the study's own judge counts it, and ``readings`` may then be empty. The
+scorecard applies the claim's own tolerance to every value, so the study
 need not know the tolerances; ``reproducing_readings`` is shown beside our judgement when
 given. Together with the register's own ``readings`` column this gives the verdict's
 sensitivity: ``robust`` (every reading gives the same outcome), ``not robust`` (with the
@@ -265,10 +269,11 @@ def _study_entry(claim: Claim, results) -> tuple[dict | None, str]:
         entry = lookup(results, claim.sensitivity)
     except KeyError:
         return None, ""
+    undefined = entry.get("undefined_readings", []) if isinstance(entry, dict) else []
     if not isinstance(entry, dict) or not isinstance(entry.get("readings"), dict) \
-            or not entry["readings"]:
+            or not isinstance(undefined, list) or not (entry["readings"] or undefined):
         return None, (f"{claim.id}: {claim.sensitivity} is not an object with a non-empty "
-                      f"'readings' mapping")
+                      f"'readings' mapping (or 'undefined_readings' list)")
     return entry, ""
 
 
@@ -288,13 +293,18 @@ def _sensitivity(claim: Claim, readings: list[dict], entry: dict | None,
             study.append({"label": str(label), "value": value, "outcome": outcome,
                           "difference": difference})
             outcomes[str(label)] = outcome
+        for label in entry.get("undefined_readings", []):
+            study.append({"label": str(label), "value": None,
+                          "outcome": _NEGATIVE[claim.group], "difference": None})
+            outcomes[str(label)] = _NEGATIVE[claim.group]
     source = " and ".join(s for s, present in (("register readings", bool(readings)),
                                                 ("reconstruction study", entry is not None))
                           if present)
     base = {"source": source or "", "study_readings": study,
             "study_entry": claim.sensitivity if entry is not None else ""}
     if entry is not None:
-        for extra in ("low", "high", "note_inside", "reproducing_readings", "comment"):
+        for extra in ("low", "high", "note_inside", "reproducing_readings",
+                      "undefined_readings", "comment"):
             if extra in entry:
                 base[extra] = entry[extra]
     scored = {label: o for label, o in outcomes.items() if o != "invalid"}

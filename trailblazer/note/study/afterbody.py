@@ -24,7 +24,12 @@ import functools
 import numpy as np
 
 from trailblazer.aero import panel
-from trailblazer.aero.stability import search_first_exceedance_deg, search_maximum
+from trailblazer.aero.stability import (
+    order_by_magnitude,
+    search_first_exceedance_deg,
+    search_maximum,
+    search_trims,
+)
 from trailblazer.flow.gasdynamics import cp_max
 from trailblazer.geometry.mesh import revolve
 from trailblazer.geometry.shapes import Configuration, FlaredSkirt, skirt_length_for_boundary_angle
@@ -33,8 +38,9 @@ from trailblazer.note.conditions import medium, physical_boundary_angle_deg
 from trailblazer.note.data import load_values
 from trailblazer.validate import check_choice, check_open_interval
 
-__all__ = ["BOUNDARY_READINGS", "MEASURABLE_DIFFERENCE", "AFTERBODY_MESH", "antenna",
-           "configuration", "motion_table", "afterbody_outputs"]
+__all__ = ["BOUNDARY_READINGS", "MEASURABLE_DIFFERENCE", "AFTERBODY_MESH", "CA_TIE_RTOL",
+           "NEAR_BASE_DEG", "antenna", "configuration", "motion_table", "afterbody_outputs",
+           "near_base_outputs"]
 
 BOUNDARY_READINGS = ("axis", "cone")
 #: A coefficient difference below this is "not measurable" (the threshold of notebook 07).
@@ -45,6 +51,12 @@ AFTERBODY_MESH = (72, 36)
 #: Where the largest normal force is sought, deg: Newtonian maxima of these bodies lie at
 #: 75-85 deg with or without afterbodies (notebook 07), the note's measured ones at 75-90.
 CN_MAX_SEARCH_DEG = (50.0, 110.0)
+#: |CA| values closer than this (relative) are tied in the orderings near 180 deg (the tie
+#: tolerance of notebook 07's claims C45 and C46).
+CA_TIE_RTOL = 0.05
+#: Where the trims near 180 deg are sought, deg: the claims ask whether a stable trim lies
+#: within 10 deg of 180 deg (C74, C75, C80, C81), so the search starts well below that.
+NEAR_BASE_DEG = (150.0, 180.0)
 
 
 def antenna(reading: str, lip_radius_over_base_radius: float) -> FlaredSkirt:
@@ -164,3 +176,38 @@ def afterbody_outputs(model: str, reading: str, lip_radius_over_base_radius: flo
             "cn_max_body": float(cn_body),
             "cn_max_increase_percent": 100.0 * (cn_na / cn_body - 1.0),
             "skirt_length_over_base_diameter": geometry.antenna.length_over_base_diameter}
+
+
+def near_base_outputs(model: str, reading: str, lip_radius_over_base_radius: float, *,
+                      mesh: tuple[int, int] = AFTERBODY_MESH, scan_step_deg: float = 2.0) -> dict:
+    """The note's statements near 180 deg (pp. 7-8) for one antenna geometry, panel theory, air.
+
+    Returns
+    -------
+    dict
+        ``ca_at_180`` and ``ca_at_174``: CA of ``body``, ``nozzle`` and ``nozzle_antenna``;
+        ``abs_ca_order_at_180`` / ``_174``: their order by |CA| (ties within
+        :data:`CA_TIE_RTOL`, as notebook 07); ``ca_body_minus_antenna_at_180`` / ``_174``;
+        ``stable_trim_angles_deg`` of the nozzle (``nozzle``) and of the nozzle and antenna
+        (``nozzle_antenna``) in :data:`NEAR_BASE_DEG`, deg.
+    """
+    lip = float(lip_radius_over_base_radius)
+    configuration(model, reading, lip)          # checks the model, reading and lip radius
+    n_around, n_along = mesh
+    which = {"body": "body", "nozzle": None, "nozzle_antenna": reading}
+
+    def at(name, alpha):
+        return _coefficients(model, which[name], lip if name == "nozzle_antenna" else None,
+                             float(alpha), n_around, n_along)
+
+    out = {}
+    for a_end in (180.0, 174.0):
+        ca = {name: at(name, a_end)[1] for name in which}
+        out[f"ca_at_{a_end:g}"] = ca
+        out[f"abs_ca_order_at_{a_end:g}"] = order_by_magnitude(ca, rtol=CA_TIE_RTOL)
+        out[f"ca_body_minus_antenna_at_{a_end:g}"] = ca["body"] - ca["nozzle_antenna"]
+    for name in ("nozzle", "nozzle_antenna"):
+        trims = search_trims(lambda a, n=name: np.array([at(n, x)[2] for x in np.atleast_1d(a)]),
+                             *NEAR_BASE_DEG, scan_step_deg, atol=1e-6)
+        out[f"{name}_stable_trim_angles_deg"] = [t.alpha_deg for t in trims if t.stable]
+    return out
