@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import tomllib
 from pathlib import Path
 
 import pandas as pd
@@ -98,6 +99,16 @@ def body_alone_cn_slope(bluntness: float, half_angle_deg: float, cp_max: float) 
     b = bluntness
     cos2 = math.cos(t) ** 2
     return cp_max * b**2 * cos2**2 / 2 + 2 * cos2 * (1 - b**2 * cos2)
+
+
+def allen_eggers_peak_q() -> float:
+    """Peak dynamic pressure beta V_E^2 sin(gamma) / (2 e H) of scenarios/allen_eggers_entry,
+    lb/ft^2 (Allen and Eggers, NACA Report 1381, 1958), from the scenario file's inputs."""
+    spec = tomllib.loads((ROOT / "scenarios" / "allen_eggers_entry.toml").read_text())
+    beta = spec["vehicle"]["mass_slug"] / (spec["aero"]["cd"] * spec["aero"]["reference_area_ft2"])
+    speed = math.hypot(*spec["initial"]["velocity_body_ft_s"])
+    sin_path = math.cos(spec["initial"]["flight_path_from_vertical_rad"])  # below the horizontal
+    return beta * speed**2 * sin_path / (2 * math.e * spec["atmosphere"]["scale_height_ft"])
 
 
 def rayleigh_cp_max(mach: float, gamma: float) -> float:
@@ -199,10 +210,11 @@ EXPECTED = {
     "08b_allen_eggers": {
         "figures": ["allen_eggers"],
         "results": {
-            # Allen and Eggers (1958): q_max = beta V_E^2 sin(gamma) / (2 e H), written out here
-            "peak_q_closed_lbf_ft2": (10.0 * 20000.0**2 * 0.5 / (2 * math.e * 23800.0), 1e-6,
+            # Allen and Eggers (1958): q_max = beta V_E^2 sin(gamma) / (2 e H), written out
+            # here from the scenario file's inputs
+            "peak_q_closed_lbf_ft2": (allen_eggers_peak_q(), 1e-6,
                                       "closed-form peak dynamic pressure, lb/ft^2"),
-            "peak_q_lbf_ft2": (10.0 * 20000.0**2 * 0.5 / (2 * math.e * 23800.0), 0.5,
+            "peak_q_lbf_ft2": (allen_eggers_peak_q(), 0.5,
                                "the engine's peak against the closed form (3e-5 relative)"),
             "speed_max_rel_error": (0.0, 1e-3, "the 0.1 % asked of the check"),
         },
