@@ -70,7 +70,8 @@ STATEMENTS = (
               "the initial total angle (note: decreases)", "deg",
               (_run("model1", True, "envelope_max_deg_80kft"),
                _run("model1", True, "initial_total_alpha_deg"))),
-    Statement("m2_envelope_decreases", "C65", "model 2 damped: the same", "deg",
+    Statement("m2_envelope_decreases", "C65", "model 2 damped: envelope at 80 000 ft minus "
+              "the initial total angle (note: decreases)", "deg",
               (_run("model2", True, "envelope_max_deg_80kft"),
                _run("model2", True, "initial_total_alpha_deg"))),
     Statement("m1_max_q", "C72", "model 1: largest dynamic pressure (Fig. 11 axis "
