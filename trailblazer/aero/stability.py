@@ -259,20 +259,34 @@ def local_maxima_deg(alpha_deg, values, lo_deg=0.0, hi_deg=180.0):
     return [float(a) for a in found if lo < a < hi]
 
 
-def _scan(function, lo_deg, hi_deg, step_deg):
-    """Check a search interval and evaluate ``function`` on its scan grid."""
+#: Scan points evaluated at a time by :func:`search_first_exceedance_deg`.
+_EXCEEDANCE_CHUNK = 4
+
+
+def _scan_grid(lo_deg, hi_deg, step_deg):
+    """Check a search interval; its scan grid, steps of at most ``step_deg``, >= 3 points."""
     lo = float(check_range("lo_deg", lo_deg, 0.0, 180.0, unit="deg"))
     hi = float(check_range("hi_deg", hi_deg, lo, 180.0, unit="deg"))
     if hi <= lo:
         raise ValueError(f"hi_deg must be > lo_deg = {lo} deg, got {hi} deg")
     step = float(check_greater("step_deg", step_deg, 0.0))
     n = int(np.ceil((hi - lo) / step - 1e-9)) + 1
-    grid = np.linspace(lo, hi, max(n, 3))
+    return np.linspace(lo, hi, max(n, 3))
+
+
+def _values(function, grid):
+    """``function(grid)``, checked: one finite value per angle."""
     values = np.asarray(function(grid), dtype=float)
     if values.shape != grid.shape:
         raise ValueError(f"function must return one value per angle, got shape {values.shape} "
                          f"for {grid.size} angles")
-    return grid, np.asarray(check_finite("function(alpha_deg)", values), dtype=float)
+    return np.asarray(check_finite("function(alpha_deg)", values), dtype=float)
+
+
+def _scan(function, lo_deg, hi_deg, step_deg):
+    """Check a search interval and evaluate ``function`` on its scan grid."""
+    grid = _scan_grid(lo_deg, hi_deg, step_deg)
+    return grid, _values(function, grid)
 
 
 def _at(function, alpha_deg):
@@ -343,14 +357,27 @@ def search_first_exceedance_deg(function, threshold, lo_deg, hi_deg, step_deg=1.
     -------
     float
         The crossing angle, deg; ``lo_deg`` if already exceeded there; NaN if never.
+
+    Notes
+    -----
+    The scan stops at the first exceedance (the function is called on a few scan points at
+    a time), so points beyond it are neither evaluated nor checked for finiteness.
     """
     threshold = float(check_finite("threshold", threshold))
-    grid, values = _scan(function, lo_deg, hi_deg, step_deg)
     xtol = float(check_greater("xtol_deg", xtol_deg, 0.0))
-    above = np.nonzero(values > threshold)[0]
-    if above.size == 0:
+    grid = _scan_grid(lo_deg, hi_deg, step_deg)
+    # scan in short chunks and stop at the first exceedance: the same grid points, bracket
+    # and root as a scan of the whole interval, without evaluating what lies beyond
+    i = None
+    for start in range(0, grid.size, _EXCEEDANCE_CHUNK):
+        chunk = grid[start:start + _EXCEEDANCE_CHUNK]
+        values = _values(function, chunk)
+        above = np.nonzero(values > threshold)[0]
+        if above.size:
+            i = start + int(above[0])
+            break
+    if i is None:
         return float("nan")
-    i = int(above[0])
     if i == 0:
         return float(grid[0])
     return float(brentq(lambda x: _at(function, x) - threshold, grid[i - 1], grid[i],
