@@ -10,6 +10,8 @@ from trailblazer.flow.gasdynamics import cp_max
 from trailblazer.note import bodies, claims
 from trailblazer.note.conditions import medium, physical_boundary_angle_deg
 from trailblazer.note.study import afterbody, sensitivity
+from trailblazer.note.study.register import geometry_label, parameters
+from trailblazer.note.study.runner import _afterbody_task
 from trailblazer.note.study.statements import STATEMENTS
 
 COARSE = (24, 12)
@@ -17,7 +19,12 @@ COARSE = (24, 12)
 
 @pytest.fixture(scope="module")
 def geometry():
-    return sensitivity.geometry_entries(COARSE)
+    """Entries from the study's own afterbody tasks for all 2 x 4 antenna geometries."""
+    lips = next(p for p in parameters() if p.name == "lip_radius").readings
+    outputs = {geometry_label(r, lip): _afterbody_task(("afterbody", r, lip, COARSE))
+               for r in afterbody.BOUNDARY_READINGS for lip in lips}
+    return sensitivity.geometry_entries({"geometry": outputs,
+                                         "settings": {"afterbody_mesh": list(COARSE)}})
 
 
 def test_base_disk_axial_force_at_180_is_cp_max():

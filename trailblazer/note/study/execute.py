@@ -16,7 +16,7 @@ import numpy as np
 
 from trailblazer.note.study import analysis, design
 from trailblazer.note.study.batch import run_batch
-from trailblazer.note.study.register import parameters
+from trailblazer.note.study.register import geometry_label, parameters
 from trailblazer.note.study.runner import (
     STUDY_VERSION,
     StudySettings,
@@ -107,7 +107,9 @@ def run_study(n_runs: int = 1000, *, workers: int = 1, scheduler: str | None = N
         JSON-ready: ``design`` (stage, label, point per point), ``values`` and ``passes`` per
         statement, ``tornado``, ``morris``, ``importance``, ``factorial_parameters``,
         ``sobol_parameters``, ``sobol``, ``feasible``, ``summary`` (per statement, see
-        :func:`analysis.claim_summary`), ``counts`` and ``seconds``.
+        :func:`analysis.claim_summary`), ``geometry`` (the afterbody outputs of every antenna
+        geometry of the listed points, by :func:`.sensitivity.geometry_label`, then model),
+        ``counts`` and ``seconds``.
     """
     n_runs = int(check_greater("n_runs", n_runs, 0))
     settings = settings or StudySettings()
@@ -158,6 +160,11 @@ def run_study(n_runs: int = 1000, *, workers: int = 1, scheduler: str | None = N
     table = analysis.statement_values(full, merged)
     sobol_result = analysis.sobol_indices(full, table, sobol_names, seed) if sobol_names else {}
     distinct = {k for keys in eval1["run_keys"] + eval2["run_keys"] for k in keys.values()}
+    geometry = {}
+    for d, outputs in zip(full, merged["afterbody"], strict=True):
+        if d.stage in ("primary", "oat", "factorial") and outputs:
+            label = geometry_label(d.point["boundary_reading"], d.point["lip_radius"])
+            geometry.setdefault(label, outputs)
     feasible = {"all": analysis.feasible_set(full, table),
                 "motion": analysis.feasible_set(full, table, motion_keys)}
     return _jsonable({
@@ -176,6 +183,7 @@ def run_study(n_runs: int = 1000, *, workers: int = 1, scheduler: str | None = N
         "factorial_parameters": factorial_names, "sobol_parameters": sobol_names,
         "sobol": sobol_result, "feasible": feasible,
         "summary": analysis.claim_summary(full, table),
+        "geometry": geometry,
         "counts": {"points": len(full), "runs_in_design": len(full) * len(RUNS),
                    "runs_distinct": len(distinct),
                    "runs_computed": eval1["n_computed"] + eval2["n_computed"]},

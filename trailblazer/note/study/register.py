@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 from trailblazer.note.data import DataFileError, cell_number, load_value_rows
 
-__all__ = ["Parameter", "parameters", "fact", "primary_point", "point_from_unit",
+__all__ = ["Parameter", "parameters", "fact", "primary_point", "point_from_unit", "geometry_label",
            "point_label", "reading_value", "register_rows", "validate_point"]
 
 _KINDS = ("choice", "range", "fact")
@@ -184,4 +184,13 @@ def point_label(point: dict) -> str:
         value = point[p.name]
         if value != primary[p.name]:
             parts.append(f"{p.name}={value:g}" if p.kind == "range" else f"{p.name}={value}")
+    return ", ".join(parts) or "primary"
+
+
+def geometry_label(reading: str, lip: str) -> str:
+    """Label of an antenna geometry in the study's style (``"primary"`` for the primary)."""
+    primary = primary_point()
+    parts = [f"{name}={value}" for name, value, main in (
+        ("boundary_reading", reading, primary["boundary_reading"]),
+        ("lip_radius", lip, primary["lip_radius"])) if value != main]
     return ", ".join(parts) or "primary"

@@ -11,16 +11,15 @@ tolerance to the value of every reading listed there. Two sources fill them:
   random mixtures and are left out of the list; they count in ``low`` and ``high``);
 - :func:`geometry_entries`: the afterbody claims near 180 deg (the |CA| orderings, the CA
   differences, the trims with the nozzle and with the antenna, the antenna onset), which
-  depend only on the antenna geometry, from every reading of the 19.8-deg boundary angle
-  and every admissible lip radius (:func:`.afterbody.near_base_outputs`).
+  depend only on the antenna geometry, from every geometry (reading of the 19.8-deg
+  boundary angle and lip radius) the study ran (:func:`.afterbody.near_base_outputs`,
+  computed with the study's afterbody tasks).
 """
 
 from __future__ import annotations
 
 import math
 
-from trailblazer.note.study import afterbody
-from trailblazer.note.study.register import parameters, primary_point, reading_value
 from trailblazer.note.study.statements import STATEMENTS
 
 __all__ = ["LISTED_STAGES", "GEOMETRY_CLAIMS", "statement_entries", "geometry_entries"]
@@ -85,41 +84,29 @@ def statement_entries(result: dict) -> dict:
     return out
 
 
-def geometry_label(reading: str, lip: str) -> str:
-    """Label of an antenna geometry in the study's style (``"primary"`` for the primary)."""
-    primary = primary_point()
-    parts = [f"{name}={value}" for name, value, main in (
-        ("boundary_reading", reading, primary["boundary_reading"]),
-        ("lip_radius", lip, primary["lip_radius"])) if value != main]
-    return ", ".join(parts) or "primary"
-
-
-def geometry_entries(mesh: tuple[int, int] = afterbody.AFTERBODY_MESH) -> dict:
-    """``{claim id: entry}`` for :data:`GEOMETRY_CLAIMS` over every antenna geometry.
+def geometry_entries(result: dict) -> dict:
+    """``{claim id: entry}`` for :data:`GEOMETRY_CLAIMS` over the antenna geometries a study ran.
 
     Parameters
     ----------
-    mesh : (int, int)
-        Panel mesh (around, along) of the afterbody numbers; the default is that of Figs.
-        5-8, so that a geometry equal to notebook 07's repeats the register's values.
+    result : dict
+        A study result (:func:`.execute.run_study`): its ``geometry`` holds the afterbody
+        outputs (:func:`.afterbody.afterbody_outputs` and :func:`.afterbody.near_base_outputs`,
+        on the study's afterbody mesh) of every geometry of its primary, one-at-a-time and
+        factorial points, by label.
     """
-    lips = next(p for p in parameters() if p.name == "lip_radius").readings
-    outputs = {}
-    for model in ("model1", "model2"):
-        for reading in afterbody.BOUNDARY_READINGS:
-            for lip in lips:
-                radius = reading_value("lip_radius", lip)
-                values = afterbody.near_base_outputs(model, reading, radius, mesh=tuple(mesh))
-                values["antenna_onset_alpha_deg"] = afterbody.configuration(
-                    model, reading, radius).physical_boundary_angle_deg("axis")
-                outputs[(model, geometry_label(reading, lip))] = values
+    outputs = result["geometry"]
+    mesh = result["settings"]["afterbody_mesh"]
     out = {}
     for claim_id, (model, key) in GEOMETRY_CLAIMS.items():
-        readings = {label: values[key] for (m, label), values in outputs.items() if m == model}
+        readings = {label: values[model][key] for label, values in outputs.items()
+                    if key in values.get(model, {})}
+        if not readings:
+            continue
         entry = {"readings": readings,
-                 "comment": (f"antenna geometries: {len(afterbody.BOUNDARY_READINGS)} readings "
-                             f"of the boundary angle x {len(lips)} lip radii, panel theory on "
-                             f"the {mesh[0]} x {mesh[1]} mesh, air")}
+                 "comment": (f"antenna geometries the study ran ({len(readings)}: readings of "
+                             f"the boundary angle x lip radii), panel theory on the "
+                             f"{mesh[0]} x {mesh[1]} mesh, air")}
         numbers = [v for v in readings.values() if _finite(v)]
         if numbers and len(numbers) == len(readings):
             entry.update(low=min(numbers), high=max(numbers))
