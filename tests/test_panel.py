@@ -526,3 +526,94 @@ def test_exposed_faces_match_support_function():
     # aft-facing lip can be: it may be the aft-most plane of the whole mesh)
     assert face_geometry(configuration_mesh("model1", "body", 24, 12)).exposed.all()
     assert not g.exposed[(g.component == "antenna") & (g.normal[:, 0] < 0)].any()
+
+
+# --- selectable pressure laws (laws=) --------------------------------------------------
+
+# Angles with partly shadowed afterbody faces (antenna onset, wake of the base), the CN
+# maximum and the base-first range.
+LAW_ALPHA = np.array([0.0, 10.8, 15.0, 45.0, 85.0, 120.0, 150.0, 174.0, 180.0])
+
+
+@pytest.mark.parametrize("shadow", ["fraction", "centroid"])
+def test_default_law_equals_the_note_law_set_bit_for_bit(shadow):
+    # laws=None keeps the old code path; the note's LawSet through the laws path must give
+    # the same bits (same Cp,max), totals, components and wetted fractions.
+    from trailblazer.aero.pressure_laws import LawSet
+
+    b = body("model1")
+    xm = moment_center_x("model1")
+    laws = LawSet.note(6.8, 1.4)
+    geometry = face_geometry(configuration_mesh("model1", "nozzle_antenna", 24, 12))
+    args = (xm, b.base_area, b.base_diameter)
+    old = coefficients(geometry, LAW_ALPHA, laws.cp_max, *args, shadow=shadow)
+    for cp_max in (laws.cp_max, None):
+        new = coefficients(geometry, LAW_ALPHA, cp_max, *args, shadow=shadow, laws=laws)
+        for key in ("CN", "CA", "Cm", "wetted_fraction"):
+            assert np.array_equal(new[key], old[key]), key
+            for name, part in old["components"].items():
+                assert np.array_equal(new["components"][name][key], part[key]), (name, key)
+    assert np.array_equal(
+        pressure_coefficients(geometry, LAW_ALPHA, None, shadow=shadow, laws=laws),
+        pressure_coefficients(geometry, LAW_ALPHA, laws.cp_max, shadow=shadow))
+
+
+def test_law_set_cp_max_must_agree_with_the_argument():
+    from trailblazer.aero.pressure_laws import LawSet
+
+    laws = LawSet.note(6.8, 1.4)
+    mesh = two_disks()
+    with pytest.raises(ValueError, match="disagrees with the LawSet's Cp,max"):
+        coefficients(mesh, 0.0, 1.8, 0.0, np.pi, 1.0, laws=laws)
+    with pytest.raises(ValueError, match="disagrees with the LawSet's Cp,max"):
+        pressure_coefficients(mesh, 0.0, 2.0, laws=laws)
+    with pytest.raises(ValueError, match="cp_max is required when laws is None"):
+        coefficients(mesh, 0.0, None, 0.0, np.pi, 1.0)
+    with pytest.raises(ValueError, match="laws must be a pressure_laws.LawSet"):
+        coefficients(mesh, 0.0, None, 0.0, np.pi, 1.0, laws="note")
+
+
+@pytest.mark.parametrize("shadow", ["fraction", "centroid"])
+def test_wake_law_on_the_hidden_disk_closed_forms(shadow):
+    # The small disk behind the big one (both "afterbody_flat": not body components) under
+    # the base-pressure rule: wholly hidden at 0 deg it carries Cp_b = -1/M^2 (CA = Cp_b A/S,
+    # n = -x); partly hidden at 42 deg its Cp is f W + (1 - f) Cp_b with W = Cp,max cos^2;
+    # its centroid is on the axis, so its lit and hidden parts have opposite first moments
+    # and Cm scales by (W - Cp_b) / W from the zero wake law's.
+    from trailblazer.aero.pressure_laws import LawSet
+
+    note = LawSet.note(6.8, 1.4)
+    base = LawSet.preset("base_pressure", 6.8, 1.4)
+    cp_b = -1.0 / 6.8**2
+    mesh = two_disks()
+    area = polygon_area(0.3, 96) / np.pi
+    r = coefficients(mesh, [0.0, 42.0], None, 0.0, np.pi, 1.0, laws=base, shadow=shadow)
+    r0 = coefficients(mesh, [0.0, 42.0], None, 0.0, np.pi, 1.0, laws=note, shadow=shadow)
+    small, small0 = r["components"]["small"], r0["components"]["small"]
+    assert small["CA"][0] == pytest.approx(cp_b * area, rel=1e-12)
+    assert np.array_equal(small["wetted_fraction"], small0["wetted_fraction"])
+    f = small["wetted_fraction"][1]
+    assert 0.1 < f < 0.9
+    w = note.cp_max * math.cos(math.radians(42.0)) ** 2
+    assert small["CA"][1] == pytest.approx((f * w + (1 - f) * cp_b) * area, rel=1e-12)
+    if shadow == "fraction":  # load points of the lit and the hidden parts
+        assert small["Cm"][1] == pytest.approx(small0["Cm"][1] * (w - cp_b) / w, rel=1e-9)
+    # the big disk faces the flow unhidden: the same under both laws
+    assert r["components"]["big"]["CA"] == pytest.approx(r0["components"]["big"]["CA"],
+                                                         rel=1e-15)
+
+
+def test_coefficients_by_law_equals_separate_calls():
+    from trailblazer.aero.panel import coefficients_by_law
+    from trailblazer.aero.pressure_laws import PRESETS, LawSet
+
+    b = body("model2")
+    args = (moment_center_x("model2"), b.base_area, b.base_diameter)
+    geometry = face_geometry(configuration_mesh("model2", "nozzle_antenna", 24, 12))
+    laws = [LawSet.preset(n, 6.8, 1.4) for n in PRESETS]
+    together = coefficients_by_law(geometry, LAW_ALPHA, laws, *args)
+    assert list(together) == list(PRESETS)
+    for law in laws:
+        alone = coefficients(geometry, LAW_ALPHA, None, *args, laws=law)
+        for key in ("CN", "CA", "Cm"):
+            assert np.array_equal(together[law.name][key], alone[key]), (law.name, key)

@@ -443,3 +443,41 @@ def test_partly_visible_faces_mix_lit_and_wake_laws_by_area(panel_case):
     assert np.array_equal(half[~facing], lit[~facing])
     with pytest.raises(ValueError, match="visible_fraction must be in"):
         pl.surface_cp_fraction(s, kinds, np.full(s.shape, 1.5), laws)
+
+
+# --- the panel method under every preset against the exact body-alone theory -----------
+
+PANEL_ALPHA = np.array([0.0, 10.0, 30.0, 60.0, 90.0, 120.0, 150.0, 180.0])
+
+
+@pytest.fixture(scope="module")
+def panel_bodies():
+    from trailblazer.aero import panel
+    from trailblazer.geometry.mesh import PANEL_MESH
+
+    laws = [law_set(n) for n in pl.PRESETS]
+    out = {}
+    for m in bodies.MODELS:
+        b = bodies.body(m)
+        geometry = panel.face_geometry(bodies.configuration_mesh(m, "body", *PANEL_MESH))
+        args = (bodies.moment_center_x(m), b.base_area, b.base_diameter)
+        out[m] = {rule: panel.coefficients_by_law(geometry, PANEL_ALPHA, laws, *args,
+                                                  shadow=rule)
+                  for rule in ("fraction", "centroid")}
+    return out
+
+
+@pytest.mark.parametrize("m", bodies.MODELS)
+@pytest.mark.parametrize("name", list(pl.PRESETS))
+def test_panel_under_each_law_matches_the_exact_body_alone_theory(panel_bodies, m, name):
+    # The figure mesh (PANEL_MESH) against the exact theory of aero.body_laws, the error
+    # measure of tests/test_panel.py (largest error over alpha relative to the peak): the
+    # 0.5 % target of the note's law holds for every law (worst measured 0.19 %, the
+    # tangent wedge's Cm; CA 0.13 % for all, the faceted nose). The body alone is convex:
+    # both shadow rules give the same loads.
+    from trailblazer.aero.convergence import max_relative_error
+
+    exact = model(m, PANEL_ALPHA, law_set(name))
+    for rule in ("fraction", "centroid"):
+        errors = max_relative_error(panel_bodies[m][rule][name], exact)
+        assert max(errors.values()) < 5e-3, (rule, errors)

@@ -20,6 +20,26 @@ the exact shadowed integral of :mod:`trailblazer.aero.exact_shadow`); ``"centroi
 wholly or not at all by the ray from its centroid (:func:`wetted_mask`; first order where a
 shadow edge crosses the surface, kept for comparison).
 
+Selectable pressure laws (``laws=``)
+------------------------------------
+:func:`coefficients`, :func:`pressure_coefficients` and :func:`coefficients_by_law` take an
+optional :class:`trailblazer.aero.pressure_laws.LawSet`. Without it (``laws=None``, the
+default) the code path and every number are those described above. With it, each face's
+surface kind comes from :func:`trailblazer.aero.pressure_laws.panel_kinds` (mesh law,
+component, normal) and its Cp from :func:`trailblazer.aero.pressure_laws.surface_cp_fraction`
+(``"fraction"`` rule: the windward law on the visible part of a face that faces the flow, the
+wake law on its hidden part, the leeward law on faces turned away) or
+:func:`~trailblazer.aero.pressure_laws.surface_cp` (``"centroid"`` rule: a face is wholly
+windward, wake or leeward). The free stream (M, gamma, hence Cp,max) is the LawSet's; the
+positional ``cp_max`` may then be ``None``, and a number given there must agree with
+``laws.cp_max`` to a relative 1e-9, else ValueError (two different stagnation values in one
+call would be a silent mistake). Under the fraction rule the lit part's load acts at the
+centroid of the visible part and the wake load at the centroid of the hidden part, so a
+nonzero wake law moves the load point of a partly hidden face accordingly; with a zero wake
+law (the note's) the load point is the visible centroid, as without ``laws``.
+:meth:`LawSet.note` (Cp,max of the same M, gamma) gives the default results bit for bit
+(tests/test_pressure_laws.py).
+
 Axes and signs (shared with :mod:`trailblazer.newtonian`)
 ---------------------------------------------------------
 Body axes: x along the axis from the nose tip towards the base (aft), z in the pitch
@@ -55,6 +75,13 @@ from trailblazer.aero.faces import (
     face_geometry,
     flow_direction,
 )
+from trailblazer.aero.pressure_laws import (
+    KINDS,
+    LawSet,
+    panel_kinds,
+    surface_cp,
+    surface_cp_fraction,
+)
 from trailblazer.aero.shadow import SHADOW_RULES, _check_shadow, visible_fraction, wetted_mask
 from trailblazer.bisection import bisect_switch
 from trailblazer.geometry.raycast import occluded
@@ -72,6 +99,7 @@ __all__ = [
     "visible_fraction",
     "pressure_coefficients",
     "coefficients",
+    "coefficients_by_law",
     "onset_alpha_deg",
     "max_relative_error",
     "richardson_extrapolate",
@@ -79,8 +107,65 @@ __all__ = [
 
 
 
-def _loads(geometry, alpha, cp_max, shadowing, shadow, rays=None):
+def _check_laws(laws, cp_max):
+    """``(cp_max, laws)`` checked: without laws cp_max is required; with laws it may be None."""
+    if laws is None:
+        if cp_max is None:
+            raise ValueError("cp_max is required when laws is None; got None")
+        return check_range("cp_max", cp_max, 1e-12, 2.0), None
+    if not isinstance(laws, LawSet):
+        raise ValueError(f"laws must be a pressure_laws.LawSet or None, got "
+                         f"{type(laws).__name__}")
+    if cp_max is not None:
+        cp_max = check_range("cp_max", cp_max, 1e-12, 2.0)
+        if abs(cp_max - laws.cp_max) > 1e-9 * laws.cp_max:
+            raise ValueError(f"cp_max {cp_max!r} disagrees with the LawSet's Cp,max "
+                             f"{laws.cp_max!r} (M {laws.mach:g}, gamma {laws.gamma:g}); pass "
+                             "cp_max=None to use the LawSet's, or a LawSet of that medium")
+    return laws.cp_max, laws
+
+
+def _shadow(geometry, alpha, shadowing, shadow, rays=None):
+    """sin(delta) (k, m), loaded fraction (k, m) and visible-part centroids (k, m, 3) or None."""
+    s = _sin_delta(geometry, flow_direction(alpha))
+    if shadow == "fraction":
+        fraction, centroid = visible_fraction(geometry, alpha, shadowing=shadowing, rays=rays)
+    else:
+        fraction = wetted_mask(geometry, alpha, shadowing=shadowing).astype(float)
+        centroid = None
+    return s, fraction.reshape(len(alpha), -1), centroid
+
+
+def _law_loads(geometry, s, fraction, centroid, laws, kinds=None):
+    """Face Cp (k, m) under ``laws`` and the load centroids (k, m, 3) or None.
+
+    Fraction rule (``centroid`` given): the lit part ``f W`` acts at the visible centroid
+    c_v, the wake part ``(1 - f) H`` at the hidden centroid, ``(c - f c_v) / (1 - f)``; their
+    resultant acts at ``(f W c_v + H (c - f c_v)) / (f W + H)``, which is c_v where H = 0.
+    """
+    if kinds is None:
+        kinds = panel_kinds(geometry.law, geometry.component, geometry.normal)
+    if centroid is None:
+        return surface_cp(s, kinds, fraction > 0.5, laws), None
+    cp = surface_cp_fraction(s, kinds, fraction, laws)
+    if all(laws.law(kind).wake == "zero" for kind in KINDS):
+        return cp, centroid
+    wake = np.where(s > 0.0, surface_cp(s, kinds, np.zeros(s.shape, dtype=bool), laws), 0.0)
+    lit = cp - (1.0 - fraction) * wake
+    moved = (wake != 0.0) & (cp != 0.0)
+    first = (lit[..., None] * centroid
+             + wake[..., None] * (geometry.centroid - fraction[..., None] * centroid))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        load_point = np.where(moved[..., None], first / cp[..., None], centroid)
+    return cp, load_point
+
+
+def _loads(geometry, alpha, cp_max, shadowing, shadow, rays=None, laws=None):
     """Face-averaged Cp (k, m), loaded fraction (k, m) and load centroids (k, m, 3) or None."""
+    if laws is not None:
+        s, fraction, centroid = _shadow(geometry, alpha, shadowing, shadow, rays)
+        cp, centroid = _law_loads(geometry, s, fraction, centroid, laws)
+        return cp, fraction, centroid
     v_hat = flow_direction(alpha)
     s = _sin_delta(geometry, v_hat)
     peak = np.where(geometry.law == "impact", 2.0, cp_max)
@@ -93,7 +178,9 @@ def _loads(geometry, alpha, cp_max, shadowing, shadow, rays=None):
     cp = np.where(s > 0.0, peak * s * s, 0.0) * fraction
     return cp, fraction, centroid
 
-def pressure_coefficients(mesh, alpha_deg, cp_max, *, shadowing=True, shadow="fraction"):
+
+def pressure_coefficients(mesh, alpha_deg, cp_max, *, shadowing=True, shadow="fraction",
+                          laws=None):
     """Newtonian pressure coefficient of every face, averaged over the face's area.
 
     Parameters
@@ -102,25 +189,35 @@ def pressure_coefficients(mesh, alpha_deg, cp_max, *, shadowing=True, shadow="fr
         Triangle mesh (see :func:`face_geometry`).
     alpha_deg : float or array_like
         Angle(s) of attack, deg, in [0, 180].
-    cp_max : float
+    cp_max : float or None
         Stagnation pressure coefficient for the ``"modified"`` faces, in (0, 2]
-        (:func:`trailblazer.gasdynamics.cp_max`).
+        (:func:`trailblazer.gasdynamics.cp_max`). May be None when ``laws`` is given; a
+        number must then agree with ``laws.cp_max`` (module docstring).
     shadowing : bool
         Apply ray-cast shadowing.
     shadow : {"fraction", "centroid"}
         Shadow rule (see :data:`SHADOW_RULES`).
+    laws : trailblazer.aero.pressure_laws.LawSet, optional
+        Pressure law per surface kind; None (default) is the note's law on the mesh labels.
 
     Returns
     -------
     numpy.ndarray, shape (m,) or (k, m)
-        Cp = 2 sin^2(delta) on ``"impact"`` faces, Cp,max sin^2(delta) on ``"modified"``
-        faces (note p. 5), times the loaded fraction of the face; 0 on faces turned away from
-        the flow or hidden.
+        Without ``laws``: Cp = 2 sin^2(delta) on ``"impact"`` faces, Cp,max sin^2(delta) on
+        ``"modified"`` faces (note p. 5), times the loaded fraction of the face; 0 on faces
+        turned away from the flow or hidden. With ``laws``: the area mean of the windward
+        law on the visible part and the wake law on the hidden part of a facing face, the
+        leeward law on a face turned away.
+
+    Raises
+    ------
+    ValueError
+        For bad input, or a ``cp_max`` that disagrees with ``laws.cp_max``.
     """
     geometry = _geometry(mesh)
-    cp_max = check_range("cp_max", cp_max, 1e-12, 2.0)
+    cp_max, laws = _check_laws(laws, cp_max)
     alpha, scalar = _check_alpha(alpha_deg)
-    cp, _, _ = _loads(geometry, alpha, cp_max, shadowing, _check_shadow(shadow))
+    cp, _, _ = _loads(geometry, alpha, cp_max, shadowing, _check_shadow(shadow), laws=laws)
     return cp[0] if scalar else cp
 
 def _integrate(geometry, cp, centroid, moment_center_x, ref_area, ref_length, mask=None):
@@ -142,50 +239,9 @@ def _integrate(geometry, cp, centroid, moment_center_x, ref_area, ref_length, ma
         cm = np.einsum("km,km->k", cp, (arm_z * fx - arm_x * fz) / ref_length)
     return {"CN": cp @ fz, "CA": cp @ fx, "Cm": cm}
 
-def coefficients(mesh, alpha_deg, cp_max, moment_center_x, ref_area, ref_length, *,
-                 shadowing=True, shadow="fraction", rays=None):
-    """Normal-force, axial-force and pitching-moment coefficients by the panel method.
-
-    Parameters
-    ----------
-    mesh : object or FaceGeometry
-        Triangle mesh with per-face ``law`` and ``component`` (see :func:`face_geometry`),
-        x aft along the axis from the nose tip.
-    alpha_deg : float or array_like
-        Angle(s) of attack, deg, in [0, 180].
-    cp_max : float
-        Cp,max of the modified Newtonian law, in (0, 2].
-    moment_center_x : float
-        Axial station of the moment centre (on the axis), mesh length unit.
-    ref_area : float
-        Reference area S, mesh length unit squared (> 0).
-    ref_length : float
-        Reference length l for Cm, mesh length unit (> 0).
-    shadowing : bool
-        Apply ray-cast shadowing (default True).
-    shadow : {"fraction", "centroid"}
-        Shadow rule: ``"fraction"`` (default) loads the visible part of each face
-        (:func:`visible_fraction`, second order); ``"centroid"`` loads a face wholly or not
-        at all by its centroid's ray (:func:`wetted_mask`, first order near shadow edges).
-    rays : callable, optional
-        Ray caster factory for the ``"fraction"`` rule (see :func:`visible_fraction`).
-
-    Returns
-    -------
-    dict
-        ``"alpha_deg"``: the angles; ``"CN"``, ``"CA"``, ``"Cm"``: arrays over alpha (signs
-        in the module docstring); ``"components"``: name -> dict of ``"CN"``, ``"CA"``,
-        ``"Cm"`` and ``"wetted_fraction"`` (loaded area over component area);
-        ``"wetted_fraction"``: the same for the whole mesh. Scalars in, scalars out.
-    """
-    geometry = _geometry(mesh)
-    cp_max = check_range("cp_max", cp_max, 1e-12, 2.0)
-    moment_center_x = check_finite("moment_center_x", moment_center_x)
-    ref_area = check_greater("ref_area", ref_area, 0.0)
-    ref_length = check_greater("ref_length", ref_length, 0.0)
-    alpha, scalar = _check_alpha(alpha_deg)
-    cp, fraction, centroid = _loads(geometry, alpha, cp_max, shadowing, _check_shadow(shadow),
-                                    rays)
+def _result(geometry, alpha, scalar, cp, fraction, centroid, moment_center_x, ref_area,
+            ref_length):
+    """The result dict of :func:`coefficients` from the face loads."""
 
     def pick(value):
         return float(value[0]) if scalar else value
@@ -205,6 +261,106 @@ def coefficients(mesh, alpha_deg, cp_max, moment_center_x, ref_area, ref_length,
         components[name] = part
     result["components"] = components
     return result
+
+
+def _check_reference(moment_center_x, ref_area, ref_length):
+    return (check_finite("moment_center_x", moment_center_x),
+            check_greater("ref_area", ref_area, 0.0),
+            check_greater("ref_length", ref_length, 0.0))
+
+
+def coefficients(mesh, alpha_deg, cp_max, moment_center_x, ref_area, ref_length, *,
+                 shadowing=True, shadow="fraction", rays=None, laws=None):
+    """Normal-force, axial-force and pitching-moment coefficients by the panel method.
+
+    Parameters
+    ----------
+    mesh : object or FaceGeometry
+        Triangle mesh with per-face ``law`` and ``component`` (see :func:`face_geometry`),
+        x aft along the axis from the nose tip.
+    alpha_deg : float or array_like
+        Angle(s) of attack, deg, in [0, 180].
+    cp_max : float or None
+        Cp,max of the modified Newtonian law, in (0, 2]. May be None when ``laws`` is
+        given (the LawSet's Cp,max is used); a number must agree with ``laws.cp_max`` to a
+        relative 1e-9.
+    moment_center_x : float
+        Axial station of the moment centre (on the axis), mesh length unit.
+    ref_area : float
+        Reference area S, mesh length unit squared (> 0).
+    ref_length : float
+        Reference length l for Cm, mesh length unit (> 0).
+    shadowing : bool
+        Apply ray-cast shadowing (default True).
+    shadow : {"fraction", "centroid"}
+        Shadow rule: ``"fraction"`` (default) loads the visible part of each face
+        (:func:`visible_fraction`, second order); ``"centroid"`` loads a face wholly or not
+        at all by its centroid's ray (:func:`wetted_mask`, first order near shadow edges).
+    rays : callable, optional
+        Ray caster factory for the ``"fraction"`` rule (see :func:`visible_fraction`).
+    laws : trailblazer.aero.pressure_laws.LawSet, optional
+        Pressure law per surface kind (module docstring); None (default) keeps the note's
+        law on the mesh's ``law`` labels, unchanged.
+
+    Returns
+    -------
+    dict
+        ``"alpha_deg"``: the angles; ``"CN"``, ``"CA"``, ``"Cm"``: arrays over alpha (signs
+        in the module docstring); ``"components"``: name -> dict of ``"CN"``, ``"CA"``,
+        ``"Cm"`` and ``"wetted_fraction"`` (loaded area over component area);
+        ``"wetted_fraction"``: the same for the whole mesh (the part the free stream
+        reaches, whatever the laws). Scalars in, scalars out.
+
+    Raises
+    ------
+    ValueError
+        For bad input, or a ``cp_max`` that disagrees with ``laws.cp_max``.
+    """
+    geometry = _geometry(mesh)
+    cp_max, laws = _check_laws(laws, cp_max)
+    reference = _check_reference(moment_center_x, ref_area, ref_length)
+    alpha, scalar = _check_alpha(alpha_deg)
+    cp, fraction, centroid = _loads(geometry, alpha, cp_max, shadowing, _check_shadow(shadow),
+                                    rays, laws)
+    return _result(geometry, alpha, scalar, cp, fraction, centroid, *reference)
+
+
+def coefficients_by_law(mesh, alpha_deg, laws, moment_center_x, ref_area, ref_length, *,
+                        shadowing=True, shadow="fraction", rays=None):
+    """:func:`coefficients` under several LawSets, shadowing the mesh only once.
+
+    The ray casting (the costly part) does not depend on the laws, so a comparison of laws
+    costs little more than one sweep.
+
+    Parameters
+    ----------
+    laws : mapping of str to LawSet, or sequence of LawSet
+        The laws to evaluate; a sequence is keyed by ``LawSet.name``.
+    mesh, alpha_deg, moment_center_x, ref_area, ref_length, shadowing, shadow, rays
+        As :func:`coefficients`.
+
+    Returns
+    -------
+    dict
+        name -> the :func:`coefficients` result under that LawSet (the same numbers as a
+        separate call with ``laws=`` that LawSet).
+    """
+    named = dict(laws) if isinstance(laws, dict) else {law.name: law for law in laws}
+    if len(named) != (len(laws)):
+        raise ValueError(f"laws must have distinct names, got {[x.name for x in laws]}")
+    for law in named.values():
+        _check_laws(law, None)
+    geometry = _geometry(mesh)
+    reference = _check_reference(moment_center_x, ref_area, ref_length)
+    alpha, scalar = _check_alpha(alpha_deg)
+    s, fraction, centroid = _shadow(geometry, alpha, shadowing, _check_shadow(shadow), rays)
+    kinds = panel_kinds(geometry.law, geometry.component, geometry.normal)
+    out = {}
+    for name, law in named.items():
+        cp, load_point = _law_loads(geometry, s, fraction, centroid, law, kinds)
+        out[name] = _result(geometry, alpha, scalar, cp, fraction, load_point, *reference)
+    return out
+
 
 def _component_wetted(geometry, mask_faces, alpha_deg, shadowing, shadow):
     """True if any face of the component faces the flow and (optionally) is reached.
