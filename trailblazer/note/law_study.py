@@ -16,6 +16,12 @@ law combination of :data:`trailblazer.aero.pressure_laws.PRESETS`
   definition of notebook 07), the angle of the Cm minimum (bounded search), and Cm at 60,
   75 and 90 deg.
 
+The afterbody configurations have no closed form: :func:`panel_by_law` runs the panel method
+of :mod:`trailblazer.aero.panel` under every law (one ray casting for all of them,
+:func:`trailblazer.aero.panel.coefficients_by_law`), and :func:`panel_spread` gives the
+smallest and largest coefficient over the laws at each angle, the theory-spread band of
+Figs. 5-7 (notebook 07).
+
 Air only (M 6.8, gamma 1.4, p. 4): the note's statements concern its figures, whose full
 angle range was tested in air.
 """
@@ -24,14 +30,16 @@ from __future__ import annotations
 
 import numpy as np
 
+from trailblazer.aero import panel
 from trailblazer.aero.body_laws import sphere_cone_laws
 from trailblazer.aero.pressure_laws import PRESETS, LawSet
 from trailblazer.aero.stability import local_maxima_deg, search_maximum, slope_per_rad
+from trailblazer.geometry.mesh import PANEL_MESH
 from trailblazer.note import bodies, conditions
 from trailblazer.validate import check_choice
 
 __all__ = ["LAW_NAMES", "LAW_LABELS", "laws", "coefficients", "slopes", "pitch_up",
-           "law_effects"]
+           "law_effects", "panel_by_law", "panel_spread"]
 
 #: Law combinations compared, the note's first.
 LAW_NAMES = tuple(PRESETS)
@@ -119,3 +127,57 @@ def law_effects(model: str, name: str, medium: str = "air") -> dict:
         "alpha_cm_min_shift_deg": up["alpha_cm_min_deg"] - up0["alpha_cm_min_deg"],
         "cm_at_75_change": up["cm_at_75"] - up0["cm_at_75"],
     }
+
+
+def panel_by_law(model: str, configuration: str, alpha_deg, *, mesh=PANEL_MESH,
+                 geometry=None, medium: str = "air") -> dict:
+    """Panel coefficients of a configuration under every law of :data:`LAW_NAMES`.
+
+    Parameters
+    ----------
+    model : {"model1", "model2"}
+    configuration : {"body", "nozzle", "nozzle_antenna"}
+    alpha_deg : float or array_like
+        Angles of attack, deg, in [0, 180].
+    mesh : (int, int)
+        ``(n_around, n_along)`` of :func:`trailblazer.note.bodies.configuration_mesh`
+        (default the figure mesh, :data:`trailblazer.geometry.mesh.PANEL_MESH`).
+    geometry : trailblazer.aero.panel.FaceGeometry, optional
+        The configuration's faces, if already built (then ``mesh`` is not used).
+    medium : str
+        Test medium (p. 4).
+
+    Returns
+    -------
+    dict
+        law name -> :func:`trailblazer.aero.panel.coefficients` result, about the Table I
+        c.g., base area and diameter.
+    """
+    check_choice("model", model, bodies.MODELS)
+    if geometry is None:
+        geometry = panel.face_geometry(bodies.configuration_mesh(model, configuration, *mesh))
+    body = bodies.body(model)
+    return panel.coefficients_by_law(geometry, alpha_deg,
+                                     {n: laws(n, medium) for n in LAW_NAMES},
+                                     bodies.moment_center_x(model), body.base_area,
+                                     body.base_diameter)
+
+
+def panel_spread(model: str, configuration: str, alpha_deg, *, mesh=PANEL_MESH,
+                 geometry=None, medium: str = "air") -> dict:
+    """Smallest and largest panel coefficient over the laws at each angle (a theory spread).
+
+    Arguments as :func:`panel_by_law`. Returns ``{"alpha_deg", "CN_min", "CN_max",
+    "CA_min", "CA_max", "Cm_min", "Cm_max"}`` (arrays over alpha; each coefficient's
+    extremes separately, so one row need not be one law) and ``"by_law"``, the
+    :func:`panel_by_law` results.
+    """
+    alpha = np.atleast_1d(np.asarray(alpha_deg, dtype=float))
+    by_law = panel_by_law(model, configuration, alpha, mesh=mesh, geometry=geometry,
+                          medium=medium)
+    out = {"alpha_deg": alpha}
+    for q in ("CN", "CA", "Cm"):
+        stack = np.array([by_law[n][q] for n in LAW_NAMES])
+        out[f"{q}_min"], out[f"{q}_max"] = stack.min(axis=0), stack.max(axis=0)
+    out["by_law"] = by_law
+    return out
