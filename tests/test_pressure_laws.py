@@ -481,3 +481,43 @@ def test_panel_under_each_law_matches_the_exact_body_alone_theory(panel_bodies, 
     for rule in ("fraction", "centroid"):
         errors = max_relative_error(panel_bodies[m][rule][name], exact)
         assert max(errors.values()) < 5e-3, (rule, errors)
+
+
+def test_panel_spread_brackets_every_law_and_matches_the_exact_spread():
+    # The band of Figs. 5-7 on the body alone: the spread of the exact theory over the laws
+    # (aero.body_laws), to the same 0.5 % of each coefficient's peak as each law alone.
+    from trailblazer.note import law_study
+
+    alpha = np.array([0.0, 20.0, 60.0, 100.0, 140.0, 180.0])
+    spread = law_study.panel_spread("model2", "body", alpha)
+    exact = np.array([[getattr(model("model2", alpha, law_set(n)), q) for n in pl.PRESETS]
+                      for q in ("CN", "CA", "Cm")])
+    for i, q in enumerate(("CN", "CA", "Cm")):
+        peak = np.abs(exact[i]).max()
+        assert np.abs(spread[f"{q}_min"] - exact[i].min(axis=0)).max() < 5e-3 * peak
+        assert np.abs(spread[f"{q}_max"] - exact[i].max(axis=0)).max() < 5e-3 * peak
+        values = np.array([spread["by_law"][n][q] for n in pl.PRESETS])
+        assert np.array_equal(spread[f"{q}_min"], values.min(axis=0))
+
+
+def test_afterbody_effects_of_the_note_law_are_the_panel_default():
+    # The note's law through afterbody_effects equals the default panel method (laws=None)
+    # at the same angles: maxima on the grid, |CA| at the given angle.
+    from trailblazer.aero import panel
+    from trailblazer.note import law_study
+
+    mesh = (24, 12)
+    effects = law_study.afterbody_effects("model1", 180.0, mesh=mesh, peak_range_deg=(70, 90),
+                                          step_deg=5.0)["note"]
+    b = bodies.body("model1")
+    args = (law_set("note").cp_max, bodies.moment_center_x("model1"), b.base_area,
+            b.base_diameter)
+    grid = np.arange(70.0, 90.1, 5.0)
+    cn = {c: panel.coefficients(bodies.configuration_mesh("model1", c, *mesh), grid, *args)["CN"]
+          for c in ("body", "nozzle_antenna")}
+    assert effects["cn_max_body"] == cn["body"].max()
+    assert effects["alpha_cn_max_nozzle_antenna_deg"] == grid[np.argmax(cn["nozzle_antenna"])]
+    assert effects["cn_max_increase_percent"] == pytest.approx(
+        100 * (cn["nozzle_antenna"].max() / cn["body"].max() - 1), rel=1e-12)
+    ca = panel.coefficients(bodies.configuration_mesh("model1", "nozzle", *mesh), 180.0, *args)
+    assert effects["abs_ca"]["nozzle"] == abs(ca["CA"])

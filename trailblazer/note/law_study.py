@@ -39,7 +39,7 @@ from trailblazer.note import bodies, conditions
 from trailblazer.validate import check_choice
 
 __all__ = ["LAW_NAMES", "LAW_LABELS", "laws", "coefficients", "slopes", "pitch_up",
-           "law_effects", "panel_by_law", "panel_spread"]
+           "law_effects", "panel_by_law", "panel_spread", "afterbody_effects"]
 
 #: Law combinations compared, the note's first.
 LAW_NAMES = tuple(PRESETS)
@@ -180,4 +180,58 @@ def panel_spread(model: str, configuration: str, alpha_deg, *, mesh=PANEL_MESH,
         stack = np.array([by_law[n][q] for n in LAW_NAMES])
         out[f"{q}_min"], out[f"{q}_max"] = stack.min(axis=0), stack.max(axis=0)
     out["by_law"] = by_law
+    return out
+
+
+def afterbody_effects(model: str, ca_alpha_deg: float, *, mesh=PANEL_MESH,
+                      peak_range_deg=(60.0, 100.0), step_deg: float = 1.0,
+                      medium: str = "air") -> dict:
+    """What each law does to the afterbody effects the note states (p. 7), panel method.
+
+    The note's two statements on the configurations in air: the nozzle and antenna raise the
+    maximum CN (by about 10 % for model 1 and 6 % for model 2,
+    :func:`trailblazer.note.conditions.cn_peak_statement`), and near 180 deg |CA| is largest
+    for the body alone, smallest with the nozzle and between with nozzle and antenna.
+
+    Parameters
+    ----------
+    model : {"model1", "model2"}
+    ca_alpha_deg : float
+        Angle of the |CA| ordering, deg (the note's: 180 for model 1, 174 for model 2).
+    mesh : (int, int)
+        Panel mesh (default the figure mesh).
+    peak_range_deg : (float, float)
+        Range scanned for the maximum CN, deg.
+    step_deg : float
+        Scan step, deg: the maxima are the largest values on that grid (not refined).
+    medium : str
+        Test medium (p. 4).
+
+    Returns
+    -------
+    dict
+        law name -> ``{"cn_max_body", "alpha_cn_max_body_deg", "cn_max_nozzle_antenna",
+        "alpha_cn_max_nozzle_antenna_deg", "cn_max_increase_percent",
+        "abs_ca": {configuration: |CA| at ca_alpha_deg}}``.
+    """
+    lo, hi = peak_range_deg
+    grid = np.arange(lo, hi + 0.5 * step_deg, step_deg)
+    alpha = np.append(grid, float(ca_alpha_deg))
+    runs = {c: panel_by_law(model, c, alpha, mesh=mesh, medium=medium)
+            for c in ("body", "nozzle_antenna")}
+    # the nozzle only enters the |CA| ordering: its last angle alone
+    runs["nozzle"] = panel_by_law(model, "nozzle", alpha[-1:], mesh=mesh, medium=medium)
+    runs = {c: runs[c] for c in ("body", "nozzle", "nozzle_antenna")}
+    out = {}
+    for name in LAW_NAMES:
+        entry = {}
+        for c in ("body", "nozzle_antenna"):
+            cn = runs[c][name]["CN"][:-1]
+            k = int(np.argmax(cn))
+            entry[f"cn_max_{c}"] = float(cn[k])
+            entry[f"alpha_cn_max_{c}_deg"] = float(grid[k])
+        entry["cn_max_increase_percent"] = 100.0 * (entry["cn_max_nozzle_antenna"]
+                                                    / entry["cn_max_body"] - 1.0)
+        entry["abs_ca"] = {c: abs(float(runs[c][name]["CA"][-1])) for c in runs}
+        out[name] = entry
     return out
