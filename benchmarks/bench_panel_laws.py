@@ -12,7 +12,8 @@ separate :func:`trailblazer.aero.panel.coefficients` calls, the configurations s
 ``--jobs`` processes (default 2), and the wall time printed with its ratio to the default.
 Then all the presets at once through :func:`trailblazer.aero.panel.coefficients_by_law`,
 which ray-casts once: its time over the default's is what a comparison of laws costs; and the
-default once more, so that the drift of a shared machine's load shows in the two default rows.
+default before and after each law, whose mean is the ratio's reference (on a shared machine
+the load drifts between sweeps).
 Each worker builds the tangent-cone table (Taylor-Maccoll, once per M and gamma) before
 timing; that one-off cost is printed separately.
 
@@ -97,12 +98,19 @@ def main():
     t0 = time.perf_counter()
     _warm()
     print(f"tangent-cone table, once per process: {time.perf_counter() - t0:.1f} s")
-    base = None
-    for name in [None, *PRESETS, "*", None]:
+    # A default sweep before and after every law: on a shared machine the load drifts, so
+    # each law is compared with the mean of its two neighbouring default sweeps.
+    previous = sweep(None, n_around, n_along, args.jobs)
+    print(f"{'default (laws=None)':>22s} {previous[0]:8.1f} {previous[1]:10.1f} {1.0:7.2f}",
+          flush=True)
+    for name in [*PRESETS, "*"]:
         wall, compute = sweep(name, n_around, n_along, args.jobs)
-        base = base or compute
-        label = {None: "default (laws=None)", "*": "all 7 (by_law)"}.get(name, name)
-        print(f"{label:>22s} {wall:8.1f} {compute:10.1f} {compute / base:7.2f}", flush=True)
+        after = sweep(None, n_around, n_along, args.jobs)
+        base = 0.5 * (previous[1] + after[1])
+        label = "all 7 (by_law)" if name == "*" else name
+        print(f"{label:>22s} {wall:8.1f} {compute:10.1f} {compute / base:7.2f}   (defaults "
+              f"around it: {previous[1]:.1f}, {after[1]:.1f} s)", flush=True)
+        previous = after
     print("goal: each law <= 1.5 x default, all seven together <= 2 x default (compute s)")
 
     print("\none process: ray casting once per configuration, then each law's pressure and "

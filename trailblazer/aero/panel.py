@@ -38,7 +38,8 @@ centroid of the visible part and the wake load at the centroid of the hidden par
 nonzero wake law moves the load point of a partly hidden face accordingly; with a zero wake
 law (the note's) the load point is the visible centroid, as without ``laws``.
 :meth:`LawSet.note` (Cp,max of the same M, gamma) gives the default results bit for bit
-(tests/test_pressure_laws.py).
+(tests/test_panel.py); every preset agrees with the exact body-alone theory of
+:mod:`trailblazer.aero.body_laws` within 0.5 % on the figure mesh (tests/test_pressure_laws.py).
 
 Axes and signs (shared with :mod:`trailblazer.newtonian`)
 ---------------------------------------------------------

@@ -69,7 +69,9 @@ Per mesh, once: ``kinds = panel_kinds(geometry.law, geometry.component, geometry
 Per sweep, with the panel's ``s = -V_hat . n`` (k angles x m faces) and its wetted mask
 (facing and not hidden): ``cp = surface_cp(s, kinds, wetted, laws)``; with a visible area
 fraction per face instead of a mask: ``surface_cp_fraction(s, kinds, fraction, laws)``.
-:meth:`LawSet.note` reproduces the panel's present ``where(wet, peak s s, 0)`` bit for bit.
+:meth:`LawSet.note` reproduces the panel's ``where(wet, peak s s, 0)`` bit for bit. The panel
+method does this itself when given a LawSet: ``trailblazer.aero.panel.coefficients(...,
+laws=laws)`` (and ``coefficients_by_law`` for several LawSets at one ray casting).
 """
 
 from __future__ import annotations
