@@ -152,12 +152,15 @@ def _law_loads(geometry, s, fraction, centroid, laws, kinds=None):
     if all(laws.law(kind).wake == "zero" for kind in KINDS):
         return cp, centroid
     wake = np.where(s > 0.0, surface_cp(s, kinds, np.zeros(s.shape, dtype=bool), laws), 0.0)
-    lit = cp - (1.0 - fraction) * wake
-    moved = (wake != 0.0) & (cp != 0.0)
-    first = (lit[..., None] * centroid
-             + wake[..., None] * (geometry.centroid - fraction[..., None] * centroid))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        load_point = np.where(moved[..., None], first / cp[..., None], centroid)
+    # only the (few) facing faces with a wake load move their load point
+    k, m = np.nonzero((wake != 0.0) & (cp != 0.0))
+    if len(k) == 0:
+        return cp, centroid
+    f, h, c_v = fraction[k, m], wake[k, m], centroid[k, m]
+    lit = cp[k, m] - (1.0 - f) * h
+    load_point = centroid.copy()
+    load_point[k, m] = (lit[:, None] * c_v + h[:, None] * (geometry.centroid[m]
+                                                           - f[:, None] * c_v)) / cp[k, m, None]
     return cp, load_point
 
 

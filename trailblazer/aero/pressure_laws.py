@@ -356,14 +356,14 @@ def surface_cp(sin_delta, kinds, wetted, laws: LawSet):
     bad = ~np.isin(kinds, KINDS)
     if np.any(bad):
         raise ValueError(f"kinds must be in {KINDS}, got {kinds[bad][0]!r}")
-    kind_grid = np.broadcast_to(kinds, s.shape)
     cp = np.zeros_like(s)
     lee = s <= 0.0
     hidden = ~lee & ~wet
     for kind in KINDS:
-        here = kind_grid == kind
-        if not np.any(here):
+        on_kind = kinds == kind  # per face; compare the strings once, not per angle
+        if not np.any(on_kind):
             continue
+        here = np.broadcast_to(on_kind, s.shape)
         law = laws.law(kind)
         sel = here & wet
         if law.windward in ("impact", "modified"):
