@@ -21,8 +21,9 @@ A second part, in one process, splits the cost: the ray casting (visible fractio
 once per configuration, then the pressure-and-integration step of each law alone. These small
 steps are less disturbed by other load than whole sweeps are.
 
-Goal (project issue 19): a LawSet costs at most 1.5 times the default sweep (the ray casting
-dominates and does not depend on the law); all seven laws together at most twice.
+Target (ours; project issue 19 asks for the numbers, not a limit): a LawSet costs at most 1.5
+times the default sweep (the ray casting dominates and does not depend on the law); all seven
+laws together at most twice.
 """
 
 from __future__ import annotations
@@ -111,7 +112,7 @@ def main():
         print(f"{label:>22s} {wall:8.1f} {compute:10.1f} {compute / base:7.2f}   (defaults "
               f"around it: {previous[1]:.1f}, {after[1]:.1f} s)", flush=True)
         previous = after
-    print("goal: each law <= 1.5 x default, all seven together <= 2 x default (compute s)")
+    print("target: each law <= 1.5 x default, all seven together <= 2 x default (compute s)")
 
     print("\none process: ray casting once per configuration, then each law's pressure and "
           "integration step (6 configurations x 181 angles)")
