@@ -16,6 +16,12 @@ law combination of :data:`trailblazer.aero.pressure_laws.PRESETS`
   definition of notebook 07), the angle of the Cm minimum (bounded search), and Cm at 60,
   75 and 90 deg.
 
+The afterbody configurations have no closed form: :func:`panel_by_law` runs the panel method
+of :mod:`trailblazer.aero.panel` under every law (one ray casting for all of them,
+:func:`trailblazer.aero.panel.coefficients_by_law`), and :func:`panel_spread` gives the
+smallest and largest coefficient over the laws at each angle, the theory-spread band of
+Figs. 5-7 (notebook 07).
+
 Air only (M 6.8, gamma 1.4, p. 4): the note's statements concern its figures, whose full
 angle range was tested in air.
 """
@@ -24,14 +30,16 @@ from __future__ import annotations
 
 import numpy as np
 
+from trailblazer.aero import panel
 from trailblazer.aero.body_laws import sphere_cone_laws
 from trailblazer.aero.pressure_laws import PRESETS, LawSet
 from trailblazer.aero.stability import local_maxima_deg, search_maximum, slope_per_rad
+from trailblazer.geometry.mesh import PANEL_MESH
 from trailblazer.note import bodies, conditions
 from trailblazer.validate import check_choice
 
 __all__ = ["LAW_NAMES", "LAW_LABELS", "laws", "coefficients", "slopes", "pitch_up",
-           "law_effects"]
+           "law_effects", "panel_by_law", "panel_spread", "afterbody_effects"]
 
 #: Law combinations compared, the note's first.
 LAW_NAMES = tuple(PRESETS)
@@ -119,3 +127,111 @@ def law_effects(model: str, name: str, medium: str = "air") -> dict:
         "alpha_cm_min_shift_deg": up["alpha_cm_min_deg"] - up0["alpha_cm_min_deg"],
         "cm_at_75_change": up["cm_at_75"] - up0["cm_at_75"],
     }
+
+
+def panel_by_law(model: str, configuration: str, alpha_deg, *, mesh=PANEL_MESH,
+                 geometry=None, medium: str = "air") -> dict:
+    """Panel coefficients of a configuration under every law of :data:`LAW_NAMES`.
+
+    Parameters
+    ----------
+    model : {"model1", "model2"}
+    configuration : {"body", "nozzle", "nozzle_antenna"}
+    alpha_deg : float or array_like
+        Angles of attack, deg, in [0, 180].
+    mesh : (int, int)
+        ``(n_around, n_along)`` of :func:`trailblazer.note.bodies.configuration_mesh`
+        (default the figure mesh, :data:`trailblazer.geometry.mesh.PANEL_MESH`).
+    geometry : trailblazer.aero.panel.FaceGeometry, optional
+        The configuration's faces, if already built (then ``mesh`` is not used).
+    medium : str
+        Test medium (p. 4).
+
+    Returns
+    -------
+    dict
+        law name -> :func:`trailblazer.aero.panel.coefficients` result, about the Table I
+        c.g., base area and diameter.
+    """
+    check_choice("model", model, bodies.MODELS)
+    if geometry is None:
+        geometry = panel.face_geometry(bodies.configuration_mesh(model, configuration, *mesh))
+    body = bodies.body(model)
+    return panel.coefficients_by_law(geometry, alpha_deg,
+                                     {n: laws(n, medium) for n in LAW_NAMES},
+                                     bodies.moment_center_x(model), body.base_area,
+                                     body.base_diameter)
+
+
+def panel_spread(model: str, configuration: str, alpha_deg, *, mesh=PANEL_MESH,
+                 geometry=None, medium: str = "air") -> dict:
+    """Smallest and largest panel coefficient over the laws at each angle (a theory spread).
+
+    Arguments as :func:`panel_by_law`. Returns ``{"alpha_deg", "CN_min", "CN_max",
+    "CA_min", "CA_max", "Cm_min", "Cm_max"}`` (arrays over alpha; each coefficient's
+    extremes separately, so one row need not be one law) and ``"by_law"``, the
+    :func:`panel_by_law` results.
+    """
+    alpha = np.atleast_1d(np.asarray(alpha_deg, dtype=float))
+    by_law = panel_by_law(model, configuration, alpha, mesh=mesh, geometry=geometry,
+                          medium=medium)
+    out = {"alpha_deg": alpha}
+    for q in ("CN", "CA", "Cm"):
+        stack = np.array([by_law[n][q] for n in LAW_NAMES])
+        out[f"{q}_min"], out[f"{q}_max"] = stack.min(axis=0), stack.max(axis=0)
+    out["by_law"] = by_law
+    return out
+
+
+def afterbody_effects(model: str, ca_alpha_deg: float, *, mesh=PANEL_MESH,
+                      peak_range_deg=(60.0, 100.0), step_deg: float = 1.0,
+                      medium: str = "air") -> dict:
+    """What each law does to the afterbody effects the note states (p. 7), panel method.
+
+    The note's two statements on the configurations in air: the nozzle and antenna raise the
+    maximum CN (by about 10 % for model 1 and 6 % for model 2,
+    :func:`trailblazer.note.conditions.cn_peak_statement`), and near 180 deg |CA| is largest
+    for the body alone, smallest with the nozzle and between with nozzle and antenna.
+
+    Parameters
+    ----------
+    model : {"model1", "model2"}
+    ca_alpha_deg : float
+        Angle of the |CA| ordering, deg (the note's: 180 for model 1, 174 for model 2).
+    mesh : (int, int)
+        Panel mesh (default the figure mesh).
+    peak_range_deg : (float, float)
+        Range scanned for the maximum CN, deg.
+    step_deg : float
+        Scan step, deg: the maxima are the largest values on that grid (not refined).
+    medium : str
+        Test medium (p. 4).
+
+    Returns
+    -------
+    dict
+        law name -> ``{"cn_max_body", "alpha_cn_max_body_deg", "cn_max_nozzle_antenna",
+        "alpha_cn_max_nozzle_antenna_deg", "cn_max_increase_percent",
+        "abs_ca": {configuration: |CA| at ca_alpha_deg}}``.
+    """
+    lo, hi = peak_range_deg
+    grid = np.arange(lo, hi + 0.5 * step_deg, step_deg)
+    alpha = np.append(grid, float(ca_alpha_deg))
+    runs = {c: panel_by_law(model, c, alpha, mesh=mesh, medium=medium)
+            for c in ("body", "nozzle_antenna")}
+    # the nozzle only enters the |CA| ordering: its last angle alone
+    runs["nozzle"] = panel_by_law(model, "nozzle", alpha[-1:], mesh=mesh, medium=medium)
+    runs = {c: runs[c] for c in ("body", "nozzle", "nozzle_antenna")}
+    out = {}
+    for name in LAW_NAMES:
+        entry = {}
+        for c in ("body", "nozzle_antenna"):
+            cn = runs[c][name]["CN"][:-1]
+            k = int(np.argmax(cn))
+            entry[f"cn_max_{c}"] = float(cn[k])
+            entry[f"alpha_cn_max_{c}_deg"] = float(grid[k])
+        entry["cn_max_increase_percent"] = 100.0 * (entry["cn_max_nozzle_antenna"]
+                                                    / entry["cn_max_body"] - 1.0)
+        entry["abs_ca"] = {c: abs(float(runs[c][name]["CA"][-1])) for c in runs}
+        out[name] = entry
+    return out
