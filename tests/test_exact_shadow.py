@@ -130,3 +130,22 @@ def test_bad_input():
     off_axis = [Segment("arc", (0.0, 1.0), (1.0, 2.0), "modified", "torus", center=(1.0, 1.0))]
     with pytest.raises(ValueError, match="axis"):
         coefficients(off_axis, 10.0, 1.8, 1.0, 2.0, 1.6)
+
+
+def test_reference_remembers_each_angle_bitwise():
+    """exact_shadow.Reference gives, for repeated and new angles in any order, exactly the
+    numbers of a fresh coefficients() call (each angle is integrated independently)."""
+    from trailblazer.aero.exact_shadow import Reference, coefficients
+    from trailblazer.note import bodies
+
+    config = bodies.configuration("model1", "nozzle_antenna")
+    b = bodies.body("model1")
+    args = (1.8, bodies.moment_center_x("model1"), b.base_area, b.base_diameter)
+    ref = Reference(config, *args, n_phi=32)
+    first = ref([170.0, 180.0])
+    again = ref(np.array([180.0, 175.0, 170.0]))
+    fresh = coefficients(config, np.array([180.0, 175.0, 170.0]), *args, n_phi=32)
+    for key in ("CN", "CA", "Cm", "error_estimate"):
+        np.testing.assert_array_equal(again[key], fresh[key])
+        np.testing.assert_array_equal(first[key], fresh[key][[2, 0]])
+    assert ref(172.5)["Cm"].shape == (1,)

@@ -40,7 +40,7 @@ import numpy as np
 
 from trailblazer.validate import check_finite, check_greater, check_range
 
-__all__ = ["coefficients"]
+__all__ = ["coefficients", "Reference"]
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(4)
 
@@ -63,6 +63,10 @@ _TO_ENDS = _lagrange_weights(_GAUSS_X, np.array([-1.0, 1.0]))
 _END_MARGIN = 0.5 * (1.0 - _GAUSS_X[-1]) / 2.0
 _MAX_DEPTH = 24          # smallest cell: 2^-24 of a segment
 _BISECTIONS = 24         # azimuth of a shadow edge to 2 pi / n_phi / 2^24
+# Slack of the box test that skips rays which cannot reach a surface, in units of ``eps``
+# (1e-9 of the outline's size): 1e-3 of the size, far above the error of a computed hit
+# (at worst ~1e-8 of the size, for a ray tangent to a surface).
+_REACH_MARGIN = 1e6
 
 
 class _Surface:
@@ -85,6 +89,10 @@ class _Surface:
             self.sweep = seg._sweep()
             a1 = self.a0 + self.sweep
             self.a_lo, self.a_hi = min(self.a0, a1), max(self.a0, a1)
+            self.box_x = (xc + self.radius * math.cos(self.a_hi),
+                          xc + self.radius * math.cos(self.a_lo))
+            self.box_r = self.radius if self.a_lo <= 0.5 * math.pi <= self.a_hi else (
+                self.radius * max(math.sin(self.a_lo), math.sin(self.a_hi)))
         elif seg.kind == "line":
             self.p0 = np.array([x0, r0], dtype=float)
             self.p1 = np.array([x1, r1], dtype=float)
@@ -94,11 +102,14 @@ class _Surface:
                 self.kind = "plane"
                 self.x0 = x0
                 self.r_lo, self.r_hi = min(r0, r1), max(r0, r1)
+                self.box_x = (x0, x0)
             else:
                 self.kind = "cone"
                 self.slope = dr / dx
                 self.c0 = r0 - self.slope * x0
                 self.x_lo, self.x_hi = min(x0, x1), max(x0, x1)
+                self.box_x = (self.x_lo, self.x_hi)
+            self.box_r = max(abs(r0), abs(r1))
         else:
             raise ValueError(f"segment kind must be 'line' or 'arc', got {seg.kind!r}")
 
@@ -112,6 +123,17 @@ class _Surface:
         xr = self.p0 + t[:, None] * (self.p1 - self.p0)
         return (xr[:, 0], xr[:, 1], np.full(len(t), self.normal[0]),
                 np.full(len(t), self.normal[1]))
+
+    def reachable(self, px, py2, dx, margin):
+        """False where the ray from x = ``px`` along x-direction ``dx``, at squared distance
+        >= ``py2`` from the axis, cannot meet this surface (its box widened by ``margin``).
+
+        Along the ray x moves monotonically with the sign of dx (x = px + t dx, t > 0), and
+        the distance from the axis, sqrt(py^2 + (pz + t dz)^2), never falls below |py|.
+        """
+        x_lo, x_hi = self.box_x
+        away = ((dx <= 0.0) & (px < x_lo - margin)) | ((dx >= 0.0) & (px > x_hi + margin))
+        return ~away & (py2 <= (self.box_r + margin) ** 2)
 
     def hit(self, px, py, pz, dx, dz, eps):
         """True where the ray p + t d, d = (dx, 0, dz) unit, meets this surface at t > eps."""
@@ -162,28 +184,45 @@ def _roots(a, b, c):
     return t1, t2
 
 
-def _lit(surfaces, x, r, nx, nr, phi, ca, sa, eps):
-    """Facing the flow (cos alpha, 0, sin alpha) and not hidden, at (x, r cos phi, r sin phi)."""
-    s = np.sin(phi)
+def _lit(surfaces, x, r, nx, nr, phi, ca, sa, eps, *, sin_phi=None, cos_phi=None):
+    """Facing the flow (cos alpha, 0, sin alpha) and not hidden, at (x, r cos phi, r sin phi).
+
+    ``sin_phi`` and ``cos_phi`` may be given precomputed (the same values np.sin and np.cos
+    return elementwise).
+    """
+    s = np.sin(phi) if sin_phi is None else sin_phi
     lit = -(nx * ca + nr * s * sa) > 0.0
     idx = np.nonzero(lit)[0]
     if len(idx):
-        px, py, pz = x[idx], r[idx] * np.cos(phi[idx]), r[idx] * s[idx]
+        c = np.cos(phi[idx]) if cos_phi is None else cos_phi[idx]
+        px, py, pz = x[idx], r[idx] * c, r[idx] * s[idx]
         dx, dz = -ca[idx], -sa[idx]
-        hidden = np.zeros(len(idx), dtype=bool)
-        for surf in surfaces:
-            todo = np.nonzero(~hidden)[0]
-            if len(todo) == 0:
-                break
-            hidden[todo] = surf.hit(px[todo], py[todo], pz[todo], dx[todo], dz[todo], eps)
-        lit[idx[hidden]] = False
+        lit[idx[_hidden(surfaces, px, py, pz, dx, dz, eps)]] = False
     return lit
 
 
-def _ring_primitives(a, b, phi):
-    """Antiderivatives in phi of (a + b sin phi)^2 and (a + b sin phi)^2 sin phi."""
-    c = np.cos(phi)
-    half = 0.5 * phi - 0.25 * np.sin(2.0 * phi)  # integral of sin^2
+def _hidden(surfaces, px, py, pz, dx, dz, eps):
+    """True where the upstream ray from (px, py, pz) along (dx, 0, dz) meets a surface."""
+    hidden = np.zeros(len(px), dtype=bool)
+    py2 = py * py
+    for surf in surfaces:
+        # Only rays that can reach the surface's box are traced: x moves monotonically
+        # along the ray (with the sign of dx) and its distance from the axis never falls
+        # below |py|. The skipped rays have no hit (see _Surface.reachable).
+        todo = np.nonzero(~hidden & surf.reachable(px, py2, dx, _REACH_MARGIN * eps))[0]
+        if len(todo) == 0:
+            continue
+        hidden[todo] = surf.hit(px[todo], py[todo], pz[todo], dx[todo], dz[todo], eps)
+    return hidden
+
+
+def _ring_primitives(a, b, phi, cos_phi, sin_2phi):
+    """Antiderivatives in phi of (a + b sin phi)^2 and (a + b sin phi)^2 sin phi.
+
+    ``cos_phi`` and ``sin_2phi`` are cos(phi) and sin(2 phi).
+    """
+    c = cos_phi
+    half = 0.5 * phi - 0.25 * sin_2phi  # integral of sin^2
     f0 = a * a * phi - 2.0 * a * b * c + b * b * half
     f1 = -a * a * c + 2.0 * a * b * half + b * b * (-c + c**3 / 3.0)
     return f0, f1
@@ -197,10 +236,14 @@ def _ring_integrals(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
     # Samples include the pitch plane (phi = -90 and +90 deg, with n_phi a multiple of 4),
     # where lit and shadowed arcs of this mirror-symmetric problem are born and die.
     grid = 2.0 * np.pi * np.arange(n_phi + 1) / n_phi - 0.5 * np.pi  # last = first + 2 pi
-    phi = np.broadcast_to(grid[:n_phi], (k, n_phi))
-    every = [np.repeat(arr, n_phi) for arr in (x, r, nx, nr, ca, sa)]
-    lit = _lit(surfaces, *every[:4], phi.ravel(), *every[4:], eps)
-    lit = lit.reshape(k, n_phi)
+    sin_grid, cos_grid, sin_2grid = np.sin(grid), np.cos(grid), np.sin(2.0 * grid)
+    # The facing test and the rays of every sample (ring i, azimuth j) at once.
+    lit = -(nx[:, None] * ca[:, None] + nr[:, None] * sin_grid[None, :n_phi] * sa[:, None]) > 0.0
+    ri, rj = np.nonzero(lit)
+    if len(ri):
+        hid = _hidden(surfaces, x[ri], r[ri] * cos_grid[rj], r[ri] * sin_grid[rj], -ca[ri],
+                      -sa[ri], eps)
+        lit[ri[hid], rj[hid]] = False
     lit = np.concatenate([lit, lit[:, :1]], axis=1)
     lo_lit, hi_lit = lit[:, :-1], lit[:, 1:]
     # Edges of the lit set: bisect every cell whose two ends differ.
@@ -215,22 +258,26 @@ def _ring_integrals(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
         lo = np.where(same, mid, lo)
         hi = np.where(same, hi, mid)
     edge = 0.5 * (lo + hi)
-    # Cell ends: phi_j .. phi_j+1, shortened to the edge where the state changes.
-    start = np.broadcast_to(grid[:-1], (k, n_phi)).copy()
-    stop = np.broadcast_to(grid[1:], (k, n_phi)).copy()
-    both = lo_lit & hi_lit
-    start_edge = np.zeros_like(both)
-    stop_edge = np.zeros_like(both)
-    start_edge[ii, jj] = ~state_lo   # lit from the edge to phi_j+1
-    stop_edge[ii, jj] = state_lo     # lit from phi_j to the edge
-    start[ii[~state_lo], jj[~state_lo]] = edge[~state_lo]
-    stop[ii[state_lo], jj[state_lo]] = edge[state_lo]
-    use = both | start_edge | stop_edge
-    f0a, f1a = _ring_primitives(a[:, None], b[:, None], start)
-    f0b, f1b = _ring_primitives(a[:, None], b[:, None], stop)
-    i0 = np.where(use, f0b - f0a, 0.0).sum(axis=1)
-    i1 = np.where(use, f1b - f1a, 0.0).sum(axis=1)
-    return i0, i1
+    # Cell ends: phi_j .. phi_j+1, shortened to the edge where the state changes; only the
+    # cells that are lit over some part are integrated.
+    use = lo_lit | hi_lit
+    ui, uj = np.nonzero(use)
+    start, stop = grid[uj], grid[uj + 1]
+    cos_start, cos_stop = cos_grid[uj], cos_grid[uj + 1]
+    sin2_start, sin2_stop = sin_2grid[uj], sin_2grid[uj + 1]
+    # position of each edge cell among the used cells (both are in row-major order)
+    at = np.searchsorted(ui * n_phi + uj, ii * n_phi + jj)
+    rise, fall = at[~state_lo], at[state_lo]   # lit from the edge on / lit up to the edge
+    for pos, edges, ends in ((rise, edge[~state_lo], (start, cos_start, sin2_start)),
+                             (fall, edge[state_lo], (stop, cos_stop, sin2_stop))):
+        ends[0][pos], ends[1][pos], ends[2][pos] = edges, np.cos(edges), np.sin(2.0 * edges)
+    f0a, f1a = _ring_primitives(a[ui], b[ui], start, cos_start, sin2_start)
+    f0b, f1b = _ring_primitives(a[ui], b[ui], stop, cos_stop, sin2_stop)
+    d0 = np.zeros((k, n_phi))
+    d1 = np.zeros((k, n_phi))
+    d0[ui, uj] = f0b - f0a
+    d1[ui, uj] = f1b - f1a
+    return d0.sum(axis=1), d1.sum(axis=1)
 
 
 def _densities(surfaces, seg_id, t, ca, sa, cp_max, xm, ref_area, ref_length, n_phi, eps):
@@ -250,6 +297,25 @@ def _densities(surfaces, seg_id, t, ca, sa, cp_max, xm, ref_area, ref_length, n_
                             scale * i1 * ((x - xm) * nr - r * nx) / ref_length])
 
 
+def _inherited(nodes, f, w):
+    """Nodes and values a split cell hands to its two halves (rows: left, right, ...).
+
+    Columns as in :func:`_integrate`: whole-cell Gauss nodes, left-half and right-half Gauss
+    nodes, then t0, mid, t1; a child's centre is new (NaN: never equal to a node).
+    """
+    n, per = nodes.shape
+    t = np.full((n, 2, per), np.nan)
+    v = np.zeros((n, 2, per, 3))
+    for child, (gauss, ends) in enumerate(((slice(w, 2 * w), (3 * w, 3 * w + 1)),
+                                          (slice(2 * w, 3 * w), (3 * w + 1, 3 * w + 2)))):
+        t[:, child, :w] = nodes[:, gauss]
+        v[:, child, :w] = f[:, gauss]
+        for col, src in ((3 * w, ends[0]), (3 * w + 2, ends[1])):
+            t[:, child, col] = nodes[:, src]
+            v[:, child, col] = f[:, src]
+    return t.reshape(2 * n, per), v.reshape(2 * n, per, 3)
+
+
 def _integrate(surfaces, alpha_rad, cp_max, xm, ref_area, ref_length, n_phi, tol, n_cells,
                eps):
     """Per angle and segment (CA, CN, Cm), shape (k, n_seg, 3), and the error estimates (k,).
@@ -267,6 +333,13 @@ def _integrate(surfaces, alpha_rad, cp_max, xm, ref_area, ref_length, n_phi, tol
     result = np.zeros((n_alpha, n_seg, 3))
     error = np.zeros(n_alpha)
     w = len(_GAUSS_W)
+    per = 3 * w + 3
+    # A split cell's halves inherit what its parent already evaluated: the left child's
+    # Gauss nodes are the parent's left-half nodes and its ends the parent's t0 and mid
+    # (likewise on the right). They are reused only where the recomputed node is bitwise the
+    # same (always with dyadic cells, n_cells a power of 2), so the result does not change.
+    known_t = np.full((len(seg), per), np.nan)
+    known_f = np.zeros((len(seg), per, 3))
     for depth in range(_MAX_DEPTH + 1):
         mid = 0.5 * (t0 + t1)
         half = 0.5 * (t1 - t0)
@@ -276,11 +349,14 @@ def _integrate(surfaces, alpha_rad, cp_max, xm, ref_area, ref_length, n_phi, tol
             (t0 + quarter)[:, None] + quarter[:, None] * _GAUSS_X,
             (mid + quarter)[:, None] + quarter[:, None] * _GAUSS_X,
             np.column_stack([t0, mid, t1])], axis=1)
-        per = nodes.shape[1]
-        a_rep = alpha_rad[np.repeat(ang, per)]
-        f = _densities(surfaces, np.repeat(seg, per), nodes.ravel(), np.cos(a_rep),
-                       np.sin(a_rep), cp_max, xm, ref_area, ref_length, n_phi,
-                       eps).reshape(len(seg), per, 3)
+        have = known_t == nodes
+        f = np.empty((len(seg), per, 3))
+        f[have] = known_f[have]
+        todo = ~have
+        a_rep = alpha_rad[np.broadcast_to(ang[:, None], todo.shape)[todo]]
+        f[todo] = _densities(surfaces, np.broadcast_to(seg[:, None], todo.shape)[todo],
+                             nodes[todo], np.cos(a_rep), np.sin(a_rep), cp_max, xm, ref_area,
+                             ref_length, n_phi, eps)
         whole = half[:, None] * np.einsum("k,ckq->cq", _GAUSS_W, f[:, :w])
         halves = quarter[:, None] * (np.einsum("k,ckq->cq", _GAUSS_W, f[:, w:2 * w])
                                      + np.einsum("k,ckq->cq", _GAUSS_W, f[:, 2 * w:3 * w]))
@@ -307,6 +383,7 @@ def _integrate(surfaces, alpha_rad, cp_max, xm, ref_area, ref_length, n_phi, tol
         ang, seg, t0, t1 = (np.repeat(ang[keep], 2), np.repeat(seg[keep], 2),
                             np.column_stack([t0[keep], mid[keep]]).ravel(),
                             np.column_stack([mid[keep], t1[keep]]).ravel())
+        known_t, known_f = _inherited(nodes[keep], f[keep], w)
     return result, error
 
 
@@ -378,3 +455,45 @@ def coefficients(config, alpha_deg, cp_max, moment_center_x, ref_area, ref_lengt
         comps[name] = {"CA": pick(part[:, 0]), "CN": pick(part[:, 1]), "Cm": pick(part[:, 2])}
     out["components"] = comps
     return out
+
+
+class Reference:
+    """:func:`coefficients` of one configuration as a function of alpha, remembered per angle.
+
+    A search (maximum, trim, the same angles for several coefficients) asks for the same
+    angle more than once; each angle is integrated once per instance, the missing angles of
+    a call in one batch. Every angle is integrated independently of the others in a batch,
+    so a remembered value is bitwise the value a fresh call would give. The memory lives
+    in the instance only (nothing is kept between runs).
+
+    Parameters
+    ----------
+    config, cp_max, moment_center_x, ref_area, ref_length, **settings
+        As for :func:`coefficients` (``n_phi``, ``tol``, ``n_cells``).
+    """
+
+    _KEYS = ("CN", "CA", "Cm", "error_estimate")
+
+    def __init__(self, config, cp_max, moment_center_x, ref_area, ref_length, **settings):
+        self._args = (config, cp_max, moment_center_x, ref_area, ref_length)
+        self._settings = dict(settings)
+        self._known: dict[float, tuple] = {}
+
+    def __call__(self, alpha_deg) -> dict:
+        """``"alpha_deg"``, ``"CN"``, ``"CA"``, ``"Cm"``, ``"error_estimate"`` (arrays).
+
+        The angles, deg in [0, 180], as a 1-D array (a scalar gives arrays of one).
+        """
+        alpha = np.atleast_1d(np.asarray(alpha_deg, dtype=float))
+        if alpha.ndim != 1:
+            raise ValueError(f"alpha_deg must be a scalar or 1-D, got shape {alpha.shape}")
+        missing = list(dict.fromkeys(float(a) for a in alpha if float(a) not in self._known))
+        if missing:
+            config, *rest = self._args
+            r = coefficients(config, np.array(missing), *rest, **self._settings)
+            for i, a in enumerate(missing):
+                self._known[a] = tuple(float(r[k][i]) for k in self._KEYS)
+        rows = np.array([self._known[float(a)] for a in alpha]).reshape(len(alpha), 4)
+        out = {"alpha_deg": alpha}
+        out.update({k: rows[:, j] for j, k in enumerate(self._KEYS)})
+        return out
