@@ -130,3 +130,65 @@ def test_reynolds_from_state_equals_the_layered_ardc_numbers():
         s = atmosphere(altitude_ft * FT)
         ours = reynolds_per_ft_from_state(s.density_kg_m3, s.temperature_K, 10000.0)
         assert ours == pytest.approx(float(reynolds_per_ft(altitude_ft, 10000.0)), rel=1e-4)
+
+
+def _turning_history(omega=0.02, p_deg_s=-5000.0, moment=3.0):
+    """Velocity turning in a plane at omega rad/s, constant spin, constant transverse moment."""
+    import pandas as pd
+
+    t = np.linspace(0.0, 10.0, 2001)
+    speed = 1000.0
+    return pd.DataFrame({
+        "time": t, "altitudeMsl_ft": 5e4 - speed * t,
+        "eiVelocity_ft_s_X": speed * np.cos(omega * t),
+        "eiVelocity_ft_s_Y": speed * np.sin(omega * t), "eiVelocity_ft_s_Z": 0.0 * t,
+        "bodyAngularRateWrtEi_deg_s_Roll": np.full(t.size, p_deg_s),
+        "aero_bodyMoment_ftlbf_M": np.full(t.size, 0.6 * moment),
+        "aero_bodyMoment_ftlbf_N": np.full(t.size, 0.8 * moment),
+        "totalAngleOfAttack_deg": 1.0 + 0.1 * np.sin(3.0 * t) * np.exp(-t),
+        "dynamicPressure_lbf_ft2": 100.0 + t})
+
+
+def test_gyroscopic_balance_is_ix_p_omega():
+    """A velocity turning at 0.02 rad/s under a spin of 5000 deg/s needs I_x p Omega =
+    2 x 87.27 x 0.02 = 3.49 ft lbf; the transverse moment is sqrt(M^2 + N^2)."""
+    out = reentry.gyroscopic_balance(_turning_history(), 2.0)
+    expected = 2.0 * np.radians(5000.0) * 0.02
+    np.testing.assert_allclose(out["spin_turning_moment_ftlbf"], expected, rtol=1e-6)
+    np.testing.assert_allclose(out["aero_moment_ftlbf"], 3.0, rtol=1e-12)
+    with pytest.raises(ValueError, match="roll_inertia"):
+        reentry.gyroscopic_balance(_turning_history(), 0.0)
+
+
+def test_envelope_figure_rows_hold_envelope_tail_and_q():
+    """The Fig. 11 rows: envelope points of yaw_envelope, q thinned to about max_points, and
+    the monotonic tail after the last extremum ending at the run's last sample."""
+    h = _turning_history()
+    rows = reentry.envelope_figure_rows({"damped": h}, "damped", max_points=100)
+    by = {}
+    for r in rows:
+        by.setdefault(r["quantity"], []).append(r)
+    env = yaw_envelope(h["altitudeMsl_ft"], h["totalAngleOfAttack_deg"])
+    assert [r["value"] for r in by["max_total_yaw_deg"]] == list(env["max_deg"])
+    assert len(by["dynamic_pressure_lbf_ft2"]) == pytest.approx(100, abs=1)
+    tail = by["total_yaw_no_oscillation_deg"]
+    assert tail[-1]["altitude_ft"] == h["altitudeMsl_ft"].iloc[-1]
+    # the tail starts at the earlier of the last max and min (refined within a sample, 5 ft)
+    assert tail[0]["altitude_ft"] == pytest.approx(max(env["max_altitude_ft"].min(),
+                                                       env["min_altitude_ft"].min()), abs=5.0)
+    with pytest.raises(ValueError, match="q_case"):
+        reentry.envelope_figure_rows({"damped": h}, "undamped")
+
+
+def test_envelope_ends_of_a_decayed_oscillation_on_a_steady_yaw():
+    """The synthetic run: a decaying 3 rad/s wobble on 1 deg, the velocity turning at
+    0.02 rad/s under a moment equal to I_x p Omega: the tail's moment ratio is 1 (steady
+    yaw of repose) and the tail holds the run's last sample."""
+    h = _turning_history(moment=2.0 * np.radians(5000.0) * 0.02)
+    ends = reentry.envelope_ends(h, 2.0, min_alpha_deg=0.5)
+    assert ends["repose_ratio_min"] == pytest.approx(1.0, rel=1e-6)
+    assert ends["repose_ratio_max"] == pytest.approx(1.0, rel=1e-6)
+    assert ends["tail_start_altitude_ft"] == pytest.approx(
+        max(ends["last_max_altitude_ft"], ends["last_min_altitude_ft"]), abs=5.0)
+    assert ends["final_altitude_ft"] == h["altitudeMsl_ft"].iloc[-1]
+    assert reentry.envelope_ends(h, 2.0, min_alpha_deg=5.0)["repose_ratio_min"] is None

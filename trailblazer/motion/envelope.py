@@ -4,6 +4,11 @@ The note's Fig. 11 plots the maximum and minimum total yaw angle (the total angl
 attack) against altitude (p. 9). Here the envelope points are the local maxima and minima
 of the sampled total angle, each refined by a parabola through the sample and its two
 neighbours; the envelope at a given altitude is the linear interpolation of those points.
+
+An oscillation of amplitude A and angular frequency w riding on a slow change of rate s
+reverses the sampled angle only while A w > |s|. Once it has decayed below that, the angle
+is monotonic between samples, the envelope has no more points and its maximum and minimum
+coincide with the angle itself: :func:`non_oscillating_tail` returns that stretch.
 """
 
 from __future__ import annotations
@@ -12,7 +17,8 @@ import numpy as np
 
 from trailblazer.validate import check_range
 
-__all__ = ["yaw_envelope", "envelope_at", "crossing", "side_differences", "summary"]
+__all__ = ["yaw_envelope", "envelope_at", "crossing", "side_differences", "summary",
+           "non_oscillating_tail"]
 
 
 def _refine(t, y, i):
@@ -51,6 +57,38 @@ def yaw_envelope(altitude_ft, total_alpha_deg):
         pts = np.array([_refine(h, a, i) for i in idx]).reshape(-1, 2)
         out[f"{name}_altitude_ft"], out[f"{name}_deg"] = pts[:, 0], pts[:, 1]
     return out
+
+
+def non_oscillating_tail(altitude_ft, total_alpha_deg) -> dict:
+    """The samples after the last full oscillation of the total angle.
+
+    The tail starts at the earlier of the last local maximum and the last local minimum:
+    from there on the sampled angle turns at most once more, so it no longer oscillates. An
+    oscillation may still be present, but with A w below the rate of the slow change
+    (module docstring), or with max and min merged; the envelope of :func:`yaw_envelope`
+    ends there and the maximum and minimum total yaw are the angle itself.
+
+    Parameters
+    ----------
+    altitude_ft, total_alpha_deg : array_like
+        Time-ordered samples, ft and deg.
+
+    Returns
+    -------
+    dict
+        ``altitude_ft``, ``total_alpha_deg``: the tail from that extremum (included) to
+        the end of the run; ``start_index``: index of its first sample (0 when the angle
+        has no maximum or no minimum at all).
+    """
+    h = np.asarray(altitude_ft, dtype=float)
+    a = np.asarray(total_alpha_deg, dtype=float)
+    if h.shape != a.shape or h.ndim != 1 or h.size < 3:
+        raise ValueError("altitude_ft and total_alpha_deg must be 1-D of equal length >= 3")
+    d = np.diff(a)
+    peaks = np.flatnonzero((d[:-1] > 0) & (d[1:] <= 0)) + 1
+    troughs = np.flatnonzero((d[:-1] < 0) & (d[1:] >= 0)) + 1
+    start = int(min(peaks[-1], troughs[-1])) if peaks.size and troughs.size else 0
+    return {"altitude_ft": h[start:], "total_alpha_deg": a[start:], "start_index": start}
 
 
 def envelope_at(envelope, altitude_ft):

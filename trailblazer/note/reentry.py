@@ -27,7 +27,7 @@ from trailblazer.geometry.mesh import revolve
 from trailblazer.geometry.shapes import Configuration
 from trailblazer.motion import rigidbody
 from trailblazer.motion.aero import AxisymmetricTableAero
-from trailblazer.motion.envelope import yaw_envelope
+from trailblazer.motion.envelope import non_oscillating_tail, yaw_envelope
 from trailblazer.motion.integrate import (
     InitialState,
     IntegratorSettings,
@@ -60,6 +60,9 @@ __all__ = [
     "scenario_toml",
     "with_initial_state",
     "quick_envelope",
+    "envelope_figure_rows",
+    "gyroscopic_balance",
+    "envelope_ends",
 ]
 
 MODELS = ("model1", "model2")
@@ -428,3 +431,138 @@ def quick_envelope(model: str, *, roll_rate_rad_s: float | None = None,
     total_alpha = history["totalAngleOfAttack_deg"].to_numpy()
     return {"altitude_ft": altitude, "total_alpha_deg": total_alpha,
             "envelope": yaw_envelope(altitude, total_alpha)}
+
+
+def envelope_figure_rows(histories: dict, q_case: str, max_points: int = 400) -> list[dict]:
+    """The plotted data of a Fig. 11 panel: envelopes, their non-oscillating tails and q.
+
+    Parameters
+    ----------
+    histories : dict
+        case name (``"damped"``, ``"undamped"``) -> NESC-named time history of one run.
+    q_case : str
+        The case whose dynamic pressure is drawn (one of ``histories``).
+    max_points : int
+        About this many samples of the dynamic pressure are kept (every n-th sample).
+
+    Returns
+    -------
+    list of dict
+        Rows ``case``, ``quantity``, ``altitude_ft``, ``value``; quantities, per case in
+        order: ``max_total_yaw_deg`` and ``min_total_yaw_deg``
+        (:func:`~trailblazer.motion.envelope.yaw_envelope`), then
+        ``dynamic_pressure_lbf_ft2`` (lb/ft^2, case ``q_case``), then per case
+        ``total_yaw_no_oscillation_deg``: the total angle after its last extremum
+        (:func:`~trailblazer.motion.envelope.non_oscillating_tail`), where maximum and
+        minimum coincide, thinned like q.
+    """
+    if q_case not in histories:
+        raise ValueError(f"q_case must be one of {sorted(histories)}, got {q_case!r}")
+    rows = []
+    for case, h in histories.items():
+        env = yaw_envelope(h["altitudeMsl_ft"], h["totalAngleOfAttack_deg"])
+        for side in ("max", "min"):
+            rows += [{"case": case, "quantity": f"{side}_total_yaw_deg", "altitude_ft": a,
+                      "value": v}
+                     for a, v in zip(env[f"{side}_altitude_ft"], env[f"{side}_deg"], strict=True)]
+    h = histories[q_case]
+    step = max(1, len(h) // max_points)
+    rows += [{"case": q_case, "quantity": "dynamic_pressure_lbf_ft2", "altitude_ft": a,
+              "value": v} for a, v in zip(h["altitudeMsl_ft"][::step],
+                                          h["dynamicPressure_lbf_ft2"][::step], strict=True)]
+    for case, h in histories.items():
+        tail = non_oscillating_tail(h["altitudeMsl_ft"], h["totalAngleOfAttack_deg"])
+        keep = np.r_[np.arange(0, tail["altitude_ft"].size, step), tail["altitude_ft"].size - 1]
+        keep = np.unique(keep)
+        rows += [{"case": case, "quantity": "total_yaw_no_oscillation_deg", "altitude_ft": a,
+                  "value": v} for a, v in zip(tail["altitude_ft"][keep],
+                                              tail["total_alpha_deg"][keep], strict=True)]
+    return rows
+
+
+def gyroscopic_balance(history, roll_inertia_slug_ft2: float) -> dict:
+    """The aerodynamic moment of a run against the moment that turns its spin with the path.
+
+    A body spinning at p whose velocity direction turns at the rate Omega (gravity bends
+    the path) keeps its axis near the velocity only if a transverse moment I_x p Omega
+    precesses its angular momentum; an axisymmetric body gets that moment from a small
+    steady angle of attack, the yaw of repose of spin-stabilised projectiles (R. L. McCoy,
+    Modern Exterior Ballistics, 1999). Where the two moments agree, the total angle is that
+    steady yaw, not an oscillation.
+
+    Parameters
+    ----------
+    history : pandas.DataFrame
+        NESC-named time history (``time``, ``eiVelocity_ft_s_X/Y/Z``,
+        ``bodyAngularRateWrtEi_deg_s_Roll``, ``aero_bodyMoment_ftlbf_M/N``,
+        ``altitudeMsl_ft``).
+    roll_inertia_slug_ft2 : float
+        Roll moment of inertia I_x, slug ft^2 (> 0).
+
+    Returns
+    -------
+    dict
+        Arrays over the samples: ``altitude_ft``; ``aero_moment_ftlbf``, the transverse
+        aerodynamic moment sqrt(M^2 + N^2); ``spin_turning_moment_ftlbf``,
+        I_x |p| Omega with Omega = |d(v/|v|)/dt| (central differences in time).
+    """
+    ix = check_range("roll_inertia_slug_ft2", roll_inertia_slug_ft2, 1e-12, np.inf,
+                     unit="slug ft^2")
+    t = history["time"].to_numpy(dtype=float)
+    v = history[["eiVelocity_ft_s_X", "eiVelocity_ft_s_Y", "eiVelocity_ft_s_Z"]].to_numpy(
+        dtype=float)
+    direction = v / np.linalg.norm(v, axis=1)[:, None]
+    turning = np.linalg.norm(np.gradient(direction, t, axis=0), axis=1)
+    p = np.radians(history["bodyAngularRateWrtEi_deg_s_Roll"].to_numpy(dtype=float))
+    moment = np.hypot(history["aero_bodyMoment_ftlbf_M"].to_numpy(dtype=float),
+                      history["aero_bodyMoment_ftlbf_N"].to_numpy(dtype=float))
+    return {"altitude_ft": history["altitudeMsl_ft"].to_numpy(dtype=float),
+            "aero_moment_ftlbf": moment, "spin_turning_moment_ftlbf": ix * np.abs(p) * turning}
+
+
+def envelope_ends(history, roll_inertia_slug_ft2: float, min_alpha_deg: float = 0.05) -> dict:
+    """Where and why the total-yaw envelope of a run ends (Fig. 11).
+
+    Parameters
+    ----------
+    history : pandas.DataFrame
+        NESC-named time history (see :func:`gyroscopic_balance`).
+    roll_inertia_slug_ft2 : float
+        Roll moment of inertia, slug ft^2.
+    min_alpha_deg : float
+        The moment ratio is taken over the tail samples whose total angle exceeds this, deg
+        (both moments vanish with the angle).
+
+    Returns
+    -------
+    dict
+        ``last_max_altitude_ft``, ``last_min_altitude_ft``: the last envelope points;
+        ``width_at_end_deg``: last maximum minus last minimum; ``tail_start_altitude_ft``
+        (:func:`~trailblazer.motion.envelope.non_oscillating_tail`); ``tail_peak_deg`` and
+        ``tail_peak_altitude_ft``: the largest angle of the tail; ``repose_ratio_min`` and
+        ``repose_ratio_max``: the range over the tail of the aerodynamic moment over
+        I_x p Omega (:func:`gyroscopic_balance`; 1 for a steady yaw of repose), None when no
+        tail sample exceeds ``min_alpha_deg``; ``final_altitude_ft``.
+    """
+    check_range("min_alpha_deg", min_alpha_deg, 0.0, 90.0, unit="deg")
+    h = history["altitudeMsl_ft"].to_numpy(dtype=float)
+    alpha = history["totalAngleOfAttack_deg"].to_numpy(dtype=float)
+    env = yaw_envelope(h, alpha)
+    if env["max_deg"].size == 0 or env["min_deg"].size == 0:
+        raise ValueError("the run has no envelope: its total angle never turns")
+    tail = non_oscillating_tail(h, alpha)
+    i0 = tail["start_index"]
+    balance = gyroscopic_balance(history.iloc[i0:], roll_inertia_slug_ft2)
+    sel = tail["total_alpha_deg"] > min_alpha_deg
+    ratio = (balance["aero_moment_ftlbf"][sel] / balance["spin_turning_moment_ftlbf"][sel]
+             if np.count_nonzero(sel) >= 3 else None)
+    k = int(np.argmax(tail["total_alpha_deg"]))
+    return {"last_max_altitude_ft": float(env["max_altitude_ft"][-1]),
+            "last_min_altitude_ft": float(env["min_altitude_ft"][-1]),
+            "width_at_end_deg": float(env["max_deg"][-1] - env["min_deg"][-1]),
+            "tail_start_altitude_ft": float(tail["altitude_ft"][0]),
+            "tail_peak_deg": float(tail["total_alpha_deg"][k]),
+            "tail_peak_altitude_ft": float(tail["altitude_ft"][k]),
+            "repose_ratio_min": None if ratio is None else float(ratio.min()),
+            "repose_ratio_max": None if ratio is None else float(ratio.max()),
+            "final_altitude_ft": float(h[-1])}

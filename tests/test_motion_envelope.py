@@ -1,0 +1,60 @@
+"""Envelope extraction of a total-yaw history against closed forms of synthetic signals."""
+
+import math
+
+import numpy as np
+import pytest
+
+from trailblazer.motion.envelope import non_oscillating_tail, yaw_envelope
+
+
+def _altitude(t):
+    """A descending altitude, ft, strictly monotonic in time."""
+    return 2.0e5 - 1.0e3 * t
+
+
+def test_two_mode_epicycle_envelope_is_sum_and_difference_of_the_arms():
+    """|K1 e^(i w1 t) + K2 e^(i w2 t)| swings between K1 + K2 and |K1 - K2| (epicyclic
+    motion of a spinning body): every refined peak and trough hits those to 5e-5 deg (the
+    parabola through three samples 0.1 rad of beat phase apart)."""
+    k1, k2, w1, w2 = 3.0, 1.2, 25.0, 4.0
+    t = np.arange(0.0, 20.0, 0.005)
+    eta = np.abs(k1 * np.exp(1j * w1 * t) + k2 * np.exp(1j * w2 * t))
+    env = yaw_envelope(_altitude(t), eta)
+    beats = 20.0 * (w1 - w2) / (2.0 * math.pi)
+    assert env["max_deg"].size == pytest.approx(beats, abs=1.0)
+    np.testing.assert_allclose(env["max_deg"], k1 + k2, atol=5e-5)
+    np.testing.assert_allclose(env["min_deg"], k1 - k2, atol=5e-5)
+
+
+def test_envelope_ends_where_the_oscillation_no_longer_reverses_the_trend():
+    """eta = 1 + s t + A e^(-l t) sin(w t): eta' = s + A e^(-l t) sqrt(w^2 + l^2) cos(...),
+    so the samples stop turning once A e^(-l t) sqrt(w^2 + l^2) < s, at
+    t* = ln(A sqrt(w^2 + l^2) / s) / l. The last turn comes at the last trough of eta'
+    before t* (within a period), the tail starts at the earlier of the last maximum and
+    minimum (half a period before that) and turns at most once after its start."""
+    s, amp, lam, w = 0.05, 0.5, 0.3, 12.0
+    t = np.arange(0.0, 40.0, 0.002)
+    eta = 1.0 + s * t + amp * np.exp(-lam * t) * np.sin(w * t)
+    t_star = math.log(amp * math.hypot(w, lam) / s) / lam
+    tail = non_oscillating_tail(_altitude(t), eta)
+    t_last = t[tail["start_index"]]
+    assert t_star - 1.5 * 2.0 * math.pi / w <= t_last <= t_star
+    d = np.diff(tail["total_alpha_deg"])
+    assert np.count_nonzero(np.sign(d[1:]) != np.sign(d[:-1])) <= 1
+    env = yaw_envelope(_altitude(t), eta)
+    first_of_last = max(env["max_altitude_ft"].min(), env["min_altitude_ft"].min())
+    assert first_of_last == pytest.approx(_altitude(t_last), abs=1e3 * 0.002)
+    assert tail["altitude_ft"][-1] == _altitude(t[-1])
+
+
+def test_tail_of_a_monotonic_signal_is_all_of_it():
+    t = np.linspace(0.0, 1.0, 11)
+    tail = non_oscillating_tail(_altitude(t), 2.0 - t)
+    assert tail["start_index"] == 0
+    np.testing.assert_array_equal(tail["total_alpha_deg"], 2.0 - t)
+
+
+def test_tail_rejects_mismatched_input():
+    with pytest.raises(ValueError, match="equal length"):
+        non_oscillating_tail([1.0, 2.0, 3.0], [1.0, 2.0])
