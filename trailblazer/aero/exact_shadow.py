@@ -67,6 +67,7 @@ _BISECTIONS = 24         # azimuth of a shadow edge to 2 pi / n_phi / 2^24
 # (1e-9 of the outline's size): 1e-3 of the size, far above the error of a computed hit
 # (at worst ~1e-8 of the size, for a ray tangent to a surface).
 _REACH_MARGIN = 1e6
+_RING_BATCH = 2**19      # azimuth samples per batch of rings (memory, not accuracy)
 
 
 class _Surface:
@@ -216,20 +217,35 @@ def _hidden(surfaces, px, py, pz, dx, dz, eps):
     return hidden
 
 
-def _ring_primitives(a, b, phi, cos_phi, sin_2phi):
+def _ring_primitives(a, b, phi, cos_phi, sin_2phi, cos3_phi):
     """Antiderivatives in phi of (a + b sin phi)^2 and (a + b sin phi)^2 sin phi.
 
-    ``cos_phi`` and ``sin_2phi`` are cos(phi) and sin(2 phi).
+    ``cos_phi``, ``sin_2phi`` and ``cos3_phi`` are cos(phi), sin(2 phi) and cos(phi)**3.
     """
     c = cos_phi
     half = 0.5 * phi - 0.25 * sin_2phi  # integral of sin^2
     f0 = a * a * phi - 2.0 * a * b * c + b * b * half
-    f1 = -a * a * c + 2.0 * a * b * half + b * b * (-c + c**3 / 3.0)
+    f1 = -a * a * c + 2.0 * a * b * half + b * b * (-c + cos3_phi / 3.0)
     return f0, f1
 
 
 def _ring_integrals(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
-    """Integrals over the lit azimuths of (A + B sin phi)^2 and of it times sin phi."""
+    """Integrals over the lit azimuths of (A + B sin phi)^2 and of it times sin phi.
+
+    The rings are taken in batches of about :data:`_RING_BATCH` azimuth samples (each ring
+    is integrated on its own, so the batches do not change the numbers; they keep the
+    work arrays small).
+    """
+    step = max(1, _RING_BATCH // n_phi)
+    if len(x) <= step:
+        return _ring_batch(surfaces, x, r, nx, nr, ca, sa, n_phi, eps)
+    parts = [_ring_batch(surfaces, *(v[i:i + step] for v in (x, r, nx, nr, ca, sa)), n_phi,
+                         eps) for i in range(0, len(x), step)]
+    return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]))
+
+
+def _ring_batch(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
+    """:func:`_ring_integrals` of one batch of rings."""
     k = len(x)
     a = -nx * ca
     b = -nr * sa
@@ -237,6 +253,7 @@ def _ring_integrals(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
     # where lit and shadowed arcs of this mirror-symmetric problem are born and die.
     grid = 2.0 * np.pi * np.arange(n_phi + 1) / n_phi - 0.5 * np.pi  # last = first + 2 pi
     sin_grid, cos_grid, sin_2grid = np.sin(grid), np.cos(grid), np.sin(2.0 * grid)
+    cos3_grid = cos_grid**3
     # The facing test and the rays of every sample (ring i, azimuth j) at once.
     lit = -(nx[:, None] * ca[:, None] + nr[:, None] * sin_grid[None, :n_phi] * sa[:, None]) > 0.0
     ri, rj = np.nonzero(lit)
@@ -265,14 +282,17 @@ def _ring_integrals(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
     start, stop = grid[uj], grid[uj + 1]
     cos_start, cos_stop = cos_grid[uj], cos_grid[uj + 1]
     sin2_start, sin2_stop = sin_2grid[uj], sin_2grid[uj + 1]
+    cube_start, cube_stop = cos3_grid[uj], cos3_grid[uj + 1]
     # position of each edge cell among the used cells (both are in row-major order)
     at = np.searchsorted(ui * n_phi + uj, ii * n_phi + jj)
     rise, fall = at[~state_lo], at[state_lo]   # lit from the edge on / lit up to the edge
-    for pos, edges, ends in ((rise, edge[~state_lo], (start, cos_start, sin2_start)),
-                             (fall, edge[state_lo], (stop, cos_stop, sin2_stop))):
-        ends[0][pos], ends[1][pos], ends[2][pos] = edges, np.cos(edges), np.sin(2.0 * edges)
-    f0a, f1a = _ring_primitives(a[ui], b[ui], start, cos_start, sin2_start)
-    f0b, f1b = _ring_primitives(a[ui], b[ui], stop, cos_stop, sin2_stop)
+    for pos, edges, ends in ((rise, edge[~state_lo], (start, cos_start, sin2_start, cube_start)),
+                             (fall, edge[state_lo], (stop, cos_stop, sin2_stop, cube_stop))):
+        c = np.cos(edges)
+        ends[0][pos], ends[1][pos], ends[2][pos], ends[3][pos] = (edges, c, np.sin(2.0 * edges),
+                                                                  c**3)
+    f0a, f1a = _ring_primitives(a[ui], b[ui], start, cos_start, sin2_start, cube_start)
+    f0b, f1b = _ring_primitives(a[ui], b[ui], stop, cos_stop, sin2_stop, cube_stop)
     d0 = np.zeros((k, n_phi))
     d1 = np.zeros((k, n_phi))
     d0[ui, uj] = f0b - f0a
