@@ -24,3 +24,22 @@ def test_typed_parameter_values(value, kind, expected):
 def test_typed_parameter_refusals(value, kind, words):
     with pytest.raises(ParameterError, match=re.escape(words)):
         typed("p", value, kind)
+
+
+@pytest.mark.parametrize("names, expected", [
+    (["07"], ["07_aerodynamics_fig05_08"]),          # not 07b or 07c (the README's example)
+    (["07b"], ["07b_panel_convergence"]),
+    (["07", "07c"], ["07_aerodynamics_fig05_08", "07c_pressure_laws"]),
+    (["07_aero"], ["07_aerodynamics_fig05_08"]),
+    (["11_reconstruction.ipynb"], ["11_reconstruction"]),
+    (["0"], []),
+])
+def test_only_selects_the_named_notebooks(names, expected):
+    from pathlib import Path
+
+    from trailblazer.publish.pipeline import select_notebooks
+
+    stems = ["01_cpmax", "07_aerodynamics_fig05_08", "07b_panel_convergence",
+             "07c_pressure_laws", "11_reconstruction"]
+    notebooks = [Path(f"notebooks/{s}.ipynb") for s in stems]
+    assert [p.stem for p in select_notebooks(notebooks, names)] == expected

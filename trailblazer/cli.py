@@ -127,11 +127,12 @@ def main(argv: list[str] | None = None) -> int:
     build = commands.add_parser("build", help="execute every notebook once, then build the book")
     build.add_argument("--fast", action="store_true", help="run notebooks with fast parameters")
     build.add_argument("--only", nargs="+", metavar="NAME",
-                       help="execute the notebooks whose name starts with NAME, then build the "
-                            "book from them and the executed copies of the others")
+                       help="execute the notebooks NAME names (a number such as 07, or a stem), "
+                            "then build the book from them and the executed copies of the "
+                            "others")
     build.add_argument("-p", "--parameter", nargs=2, action="append", metavar=("NAME", "VALUE"),
                        help="set a notebook parameter (papermill semantics), typed by the "
-                            "notebooks' parameters cells, e.g. -p mach 8 (repeatable)")
+                            "notebooks' parameters cells, e.g. -p law_spread false (repeatable)")
     build.add_argument("--force", action="store_true",
                        help="execute every notebook, even those whose inputs did not change")
     build.add_argument("--no-book", action="store_true", help="run the notebooks only")

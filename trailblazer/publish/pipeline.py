@@ -40,7 +40,7 @@ from trailblazer.publish import stamps
 from trailblazer.publish.export import git_commit, repo_root
 from trailblazer.publish.parameters import ParameterError, parse_value, resolve_parameters
 
-__all__ = ["BuildError", "BuildInterrupted", "NotebookRun", "execute_notebooks",
+__all__ = ["BuildError", "BuildInterrupted", "NotebookRun", "execute_notebooks", "select_notebooks",
            "build_book", "build"]
 
 PACKAGE_DIR = Path(trailblazer.__file__).resolve().parent
@@ -331,6 +331,22 @@ def _upstream(build_dir: Path, earlier: list[Path]) -> dict[str, str]:
     return out
 
 
+def select_notebooks(notebooks: list[Path], names: list[str]) -> list[Path]:
+    """The notebooks ``names`` select, in the order of ``notebooks``.
+
+    A name selects the notebook whose stem it is (``07_aerodynamics_fig05_08``, with or
+    without ``.ipynb``), or whose number it is: ``07`` selects ``07_aerodynamics_fig05_08``
+    but not ``07b_panel_convergence``, which ``07b`` selects. A name with an underscore also
+    selects by the start of the stem (``07_aero``).
+    """
+    def chosen(stem: str, name: str) -> bool:
+        name = name.removesuffix(".ipynb")
+        return (stem == name or stem.startswith(name + "_")
+                or ("_" in name and stem.startswith(name)))
+
+    return [nb for nb in notebooks if any(chosen(nb.stem, n) for n in names)]
+
+
 def execute_notebooks(notebook_dir: Path, build_dir: Path, *, fast: bool,
                       only: list[str] | None = None, jobs: int = 2,
                       timeout_s: int = 1800, parameters: list[tuple[str, str]] | None = None,
@@ -344,7 +360,7 @@ def execute_notebooks(notebook_dir: Path, build_dir: Path, *, fast: bool,
     fast : bool
         Passed to each notebook's ``parameters`` cell as ``fast``.
     only : list of str, optional
-        Execute only (and always) notebooks whose stem starts with one of these.
+        Execute only (and always) the notebooks these name (:func:`select_notebooks`).
     jobs : int
         Notebooks run at once (each in its own worker and kernel), >= 1. Notebooks named
         ``99_*`` read the others' results and run after them.
@@ -372,9 +388,7 @@ def execute_notebooks(notebook_dir: Path, build_dir: Path, *, fast: bool,
     if jobs < 1:
         raise BuildError(f"jobs must be >= 1, got {jobs}")
     notebooks = sorted(notebook_dir.glob("*.ipynb"))
-    selected = notebooks
-    if only:
-        selected = [nb for nb in notebooks if any(nb.stem.startswith(o) for o in only)]
+    selected = select_notebooks(notebooks, only) if only else notebooks
     if not selected:
         raise BuildError(f"no notebooks to run in {notebook_dir}"
                          + (f" matching {only}" if only else ""))
