@@ -24,6 +24,15 @@ def test_judging_uses_the_claims_tolerances():
     assert not judge(s, float("nan"))
 
 
+def test_consistency_checks_are_judged_by_their_own_verdict():
+    """C72 (largest dynamic pressure, a consistency check: Fig. 11's q axis ends at 14 000
+    lb/ft^2) passes as 'consistent'; the judge counted only 'reproduced' and so never passed
+    a consistency statement."""
+    s = _statement("m1_max_q")
+    assert claim(s).group == "consistency"
+    assert judge(s, 10500.0) and not judge(s, 15000.0)
+
+
 def test_accepted_intervals_and_tolerance_scales():
     a = analysis._acceptance(claim(_statement("m1_damped_envelope_80kft")))
     assert a == pytest.approx((0.6, 1.0))

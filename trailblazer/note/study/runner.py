@@ -41,7 +41,7 @@ __all__ = ["SCHEDULER_ENV", "MAX_BATCH", "STUDY_VERSION", "StudySettings", "eval
 
 #: Environment variable with a Dask scheduler address (``tcp://host:8786``).
 SCHEDULER_ENV = "TRAILBLAZER_DASK_SCHEDULER"
-_VERSION = "study-4"     # change when the meaning of a cached result changes
+_VERSION = "study-5"     # change when the meaning of a cached result changes
 STUDY_VERSION = _VERSION
 #: Largest automatic batch: one NumPy call costs about as much for 256 runs as for 64.
 MAX_BATCH = 512

@@ -164,10 +164,14 @@ def statement_value(statement: Statement, runs: dict, afterbody: dict,
 
 
 def judge(statement: Statement, value: float) -> bool:
-    """True when ``value`` reproduces the statement under its claim's tolerance."""
+    """True when ``value`` reproduces the statement under its claim's tolerance (for a
+    consistency check of the register: when it is consistent)."""
     if value is None or not math.isfinite(value):
         return False
     c = claim(statement)
     probe = replace(c, result_key="study:value", terms=("study:value",), signs=(1,),
                     readings=())
-    return evaluate_claim(probe, {"study": {"value": float(value)}}).verdict == "reproduced"
+    # a consistency check (e.g. C72, C15) passes as "consistent", a checked claim as
+    # "reproduced"
+    verdict = evaluate_claim(probe, {"study": {"value": float(value)}}).verdict
+    return verdict in ("reproduced", "consistent")
