@@ -31,6 +31,18 @@ def _refine(t, y, i):
     return t[i] + shift * (t[i + 1] - t[i - 1]) / 2.0, value
 
 
+def _turning_points(altitude_ft, total_alpha_deg):
+    """Checked samples and the indices of their local maxima (peaks) and minima (troughs)."""
+    h = np.asarray(altitude_ft, dtype=float)
+    a = np.asarray(total_alpha_deg, dtype=float)
+    if h.shape != a.shape or h.ndim != 1 or h.size < 3:
+        raise ValueError("altitude_ft and total_alpha_deg must be 1-D of equal length >= 3")
+    d = np.diff(a)
+    peaks = np.flatnonzero((d[:-1] > 0) & (d[1:] <= 0)) + 1
+    troughs = np.flatnonzero((d[:-1] < 0) & (d[1:] >= 0)) + 1
+    return h, a, peaks, troughs
+
+
 def yaw_envelope(altitude_ft, total_alpha_deg):
     """Local maxima and minima of the total angle of attack against altitude.
 
@@ -45,13 +57,7 @@ def yaw_envelope(altitude_ft, total_alpha_deg):
         ``max_altitude_ft``, ``max_deg``, ``min_altitude_ft``, ``min_deg``: arrays of the
         envelope points in time order (altitude decreasing).
     """
-    h = np.asarray(altitude_ft, dtype=float)
-    a = np.asarray(total_alpha_deg, dtype=float)
-    if h.shape != a.shape or h.ndim != 1 or h.size < 3:
-        raise ValueError("altitude_ft and total_alpha_deg must be 1-D of equal length >= 3")
-    d = np.diff(a)
-    peaks = np.flatnonzero((d[:-1] > 0) & (d[1:] <= 0)) + 1
-    troughs = np.flatnonzero((d[:-1] < 0) & (d[1:] >= 0)) + 1
+    h, a, peaks, troughs = _turning_points(altitude_ft, total_alpha_deg)
     out = {}
     for name, idx in (("max", peaks), ("min", troughs)):
         pts = np.array([_refine(h, a, i) for i in idx]).reshape(-1, 2)
@@ -80,13 +86,7 @@ def non_oscillating_tail(altitude_ft, total_alpha_deg) -> dict:
         the end of the run; ``start_index``: index of its first sample (0 when the angle
         has no maximum or no minimum at all).
     """
-    h = np.asarray(altitude_ft, dtype=float)
-    a = np.asarray(total_alpha_deg, dtype=float)
-    if h.shape != a.shape or h.ndim != 1 or h.size < 3:
-        raise ValueError("altitude_ft and total_alpha_deg must be 1-D of equal length >= 3")
-    d = np.diff(a)
-    peaks = np.flatnonzero((d[:-1] > 0) & (d[1:] <= 0)) + 1
-    troughs = np.flatnonzero((d[:-1] < 0) & (d[1:] >= 0)) + 1
+    h, a, peaks, troughs = _turning_points(altitude_ft, total_alpha_deg)
     start = int(min(peaks[-1], troughs[-1])) if peaks.size and troughs.size else 0
     return {"altitude_ft": h[start:], "total_alpha_deg": a[start:], "start_index": start}
 
