@@ -238,14 +238,9 @@ def body_alone_laws(alpha_deg, *, half_angle_deg, nose_radius, base_radius, mome
                              base_radius=base_radius, moment_center_x=moment_center_x,
                              law=law, n_nodes=n_nodes)
     alpha_deg = nt.check_alpha_deg(alpha_deg)
-    base_radius = check_greater("base_radius", base_radius, 0.0)
-    nose_radius = check_range("nose_radius", nose_radius, 0.0, base_radius)
-    theta_deg = check_range("half_angle_deg", half_angle_deg, 1e-9, 90.0 - 1e-9, unit="deg")
-    theta = np.radians(theta_deg)
-    ref_area = np.pi * base_radius**2
-    ref_length = 2.0 * base_radius
-    x_t = nose_radius * (1.0 - np.sin(theta))
-    r_t = nose_radius * np.cos(theta)
+    g = nt.sphere_cone_geometry(half_angle_deg, nose_radius, base_radius)
+    theta_deg, nose_radius, base_radius = g.half_angle_deg, g.nose_radius, g.base_radius
+    ref_area, ref_length, x_t, r_t = g.ref_area, g.ref_length, g.x_tangency, g.r_tangency
     zero = np.zeros_like(alpha_deg)
     empty = nt.Coefficients(alpha_deg, zero, zero.copy(), zero.copy())
     parts = {"nose": empty, "cone": empty}

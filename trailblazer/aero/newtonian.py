@@ -61,6 +61,8 @@ __all__ = [
     "BodyCoefficients",
     "PressureLaw",
     "check_alpha_deg",
+    "SphereConeGeometry",
+    "sphere_cone_geometry",
     "impact_cp",
     "ring_integrals",
     "sphere_segment",
@@ -369,6 +371,42 @@ def base_disk(alpha_deg, *, radius, ref_area, cp_max) -> Coefficients:
     return Coefficients(alpha_deg, zero, ca, zero.copy())
 
 
+@dataclass(frozen=True)
+class SphereConeGeometry:
+    """Checked dimensions of a spherically blunted cone and its reference quantities.
+
+    ``half_angle_deg`` (deg), ``nose_radius`` and ``base_radius`` (body length unit, 0 <=
+    nose <= base); ``ref_area`` = pi R^2 and ``ref_length`` = 2 R (the base, p. 3);
+    ``x_tangency``, ``r_tangency``: the station and radius where the nose meets the cone.
+    """
+
+    half_angle_deg: float
+    nose_radius: float
+    base_radius: float
+    ref_area: float
+    ref_length: float
+    x_tangency: float
+    r_tangency: float
+
+
+def sphere_cone_geometry(half_angle_deg, nose_radius, base_radius) -> SphereConeGeometry:
+    """Check a sphere-cone's dimensions and derive its reference and tangency quantities.
+
+    Raises
+    ------
+    ValueError
+        Naming the dimension and its allowed range: base radius > 0, nose radius in
+        [0, base radius], half angle in (0, 90) deg.
+    """
+    base_radius = check_greater("base_radius", base_radius, 0.0)
+    nose_radius = check_range("nose_radius", nose_radius, 0.0, base_radius)
+    theta_deg = check_range("half_angle_deg", half_angle_deg, 1e-9, 90.0 - 1e-9, unit="deg")
+    theta = np.radians(theta_deg)
+    return SphereConeGeometry(theta_deg, nose_radius, base_radius, np.pi * base_radius**2,
+                              2.0 * base_radius, nose_radius * (1.0 - np.sin(theta)),
+                              nose_radius * np.cos(theta))
+
+
 def body_alone(alpha_deg, *, half_angle_deg, nose_radius, base_radius, moment_center_x,
                law: PressureLaw, n_nodes=32) -> BodyCoefficients:
     """Exact Newtonian coefficients of the body alone: nose segment + cone frustum + base.
@@ -401,14 +439,9 @@ def body_alone(alpha_deg, *, half_angle_deg, nose_radius, base_radius, moment_ce
     """
     alpha_deg = check_alpha_deg(alpha_deg)
     n_nodes = check_integer("n_nodes", n_nodes, 1)
-    base_radius = check_greater("base_radius", base_radius, 0.0)
-    nose_radius = check_range("nose_radius", nose_radius, 0.0, base_radius)
-    theta_deg = check_range("half_angle_deg", half_angle_deg, 1e-9, 90.0 - 1e-9, unit="deg")
-    theta = np.radians(theta_deg)
-    ref_area = np.pi * base_radius**2
-    ref_length = 2.0 * base_radius
-    x_t = nose_radius * (1.0 - np.sin(theta))
-    r_t = nose_radius * np.cos(theta)
+    g = sphere_cone_geometry(half_angle_deg, nose_radius, base_radius)
+    theta_deg, nose_radius, base_radius = g.half_angle_deg, g.nose_radius, g.base_radius
+    ref_area, ref_length, x_t, r_t = g.ref_area, g.ref_length, g.x_tangency, g.r_tangency
     parts = {}
     if nose_radius > 0.0:
         parts["nose"] = sphere_segment(
