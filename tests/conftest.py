@@ -13,9 +13,10 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def run_build(build_dir: Path, *extra: str, notebook_dir: Path | None = None,
-              book_dir: Path | None = None) -> subprocess.CompletedProcess:
-    """Run ``python -m trailblazer build --fast`` into ``build_dir``; return the process."""
-    command = [sys.executable, "-m", "trailblazer", "build", "--fast",
+              book_dir: Path | None = None, fast: bool = True,
+              timeout: float | None = None) -> subprocess.CompletedProcess:
+    """Run ``python -m trailblazer build [--fast]`` into ``build_dir``; return the process."""
+    command = [sys.executable, "-m", "trailblazer", "build", *(["--fast"] if fast else []),
                "--build-dir", str(build_dir), *extra]
     if notebook_dir is not None:
         command += ["--notebook-dir", str(notebook_dir)]
@@ -23,7 +24,8 @@ def run_build(build_dir: Path, *extra: str, notebook_dir: Path | None = None,
         command += ["--book-dir", str(book_dir)]
     env = dict(os.environ)
     env.pop("TRAILBLAZER_BUILD_DIR", None)
-    return subprocess.run(command, cwd=ROOT, capture_output=True, text=True, env=env)
+    return subprocess.run(command, cwd=ROOT, capture_output=True, text=True, env=env,
+                          timeout=timeout)
 
 
 @pytest.fixture(scope="session")

@@ -20,7 +20,7 @@ from pathlib import Path
 import nbformat
 import psutil
 import pytest
-from conftest import ROOT
+from conftest import ROOT, run_build
 
 from trailblazer.publish import parameters as params
 from trailblazer.publish import stamps
@@ -28,16 +28,8 @@ from trailblazer.publish import stamps
 
 def run(build_dir: Path, *extra: str, notebook_dir: Path | None = None,
         book_dir: Path | None = None, fast: bool = True) -> subprocess.CompletedProcess:
-    command = [sys.executable, "-m", "trailblazer", "build", *(["--fast"] if fast else []),
-               "--build-dir", str(build_dir), *extra]
-    if notebook_dir is not None:
-        command += ["--notebook-dir", str(notebook_dir)]
-    if book_dir is not None:
-        command += ["--book-dir", str(book_dir)]
-    env = dict(os.environ)
-    env.pop("TRAILBLAZER_BUILD_DIR", None)
-    return subprocess.run(command, cwd=ROOT, capture_output=True, text=True, env=env,
-                          timeout=600)
+    return run_build(build_dir, *extra, notebook_dir=notebook_dir, book_dir=book_dir,
+                     fast=fast, timeout=600)
 
 
 @pytest.fixture
