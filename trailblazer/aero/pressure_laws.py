@@ -27,13 +27,15 @@ Windward laws (``sin(delta) > 0``, face seen by the free stream), :data:`WINDWAR
 - ``"tangent_wedge"``: the oblique-shock pressure at deflection ``delta``
   (:func:`trailblazer.flow.local_inclination.tangent_wedge_cp`).
 
-Above the largest inclination with an attached shock (``delta_d``: 55.9 deg for the cone,
-43.1 deg for the wedge in air at M = 6.8) no attached solution exists. :attr:`LawSet.detached`
+Above the largest inclination with an attached shock (``delta_d``, from
+:func:`trailblazer.flow.local_inclination.max_cone_angle` and ``max_wedge_angle``; notebook
+07c saves both for the note's air test) no attached solution exists. :attr:`LawSet.detached`
 chooses what the tangent laws do there (:data:`DETACHED_RULES`; our choice, no source):
 ``"bridge"`` (default) runs linearly in ``sin^2 delta`` from the attached value at
 ``delta_d`` to the stagnation value Cp,max at 90 deg, so that Cp stays continuous;
-``"modified"`` switches to ``Cp,max sin^2 delta``, which jumps down at ``delta_d`` (by 0.33
-for the cone and 0.53 for the wedge in air at M = 6.8) and puts kinks into the coefficients.
+``"modified"`` switches to ``Cp,max sin^2 delta``, which jumps down at ``delta_d`` (by a
+few tenths of Cp in the note's air test, more for the wedge than for the cone) and puts kinks
+into the coefficients.
 
 Leeward laws (``sin(delta) <= 0``, face turned away from the flow), :data:`LEEWARD_LAWS`
 -------------------------------------------------------------------------------------

@@ -56,7 +56,8 @@ def _dynamic_over_static(mach, gamma):
 def vacuum_cp(mach, gamma=1.4):
     """Pressure coefficient of a vacuum, ``Cp = -p_inf / q_inf = -2 / (gamma M^2)``.
 
-    The lower bound of every pressure coefficient (p >= 0). Air at M = 6.8: -0.0309.
+    The lower bound of every pressure coefficient (p >= 0); notebook 07c saves its value
+    for the note's air test (``flow.vacuum_cp``).
     """
     mach, gamma = _flow(mach, gamma)
     return -1.0 / _dynamic_over_static(mach, gamma)
@@ -133,8 +134,8 @@ def _max_wedge(mach, gamma):
 def max_wedge_angle(mach, gamma=1.4):
     """Largest wedge half angle (radians) with an attached shock at ``mach`` (detachment).
 
-    :func:`trailblazer.flow.gasdynamics.max_oblique_deflection`, cached. Air at M = 6.8:
-    42.6 deg.
+    :func:`trailblazer.flow.gasdynamics.max_oblique_deflection`, cached. Notebook 07c saves
+    it for the note's air test (``flow.max_wedge_angle_deg``).
     """
     mach, gamma = _flow(mach, gamma)
     return _max_wedge(mach, gamma)
@@ -213,8 +214,8 @@ def _cone_table(mach, gamma):
 def max_cone_angle(mach, gamma=1.4):
     """Largest cone half angle (radians) with an attached conical shock at ``mach``.
 
-    From the Taylor-Maccoll solutions (the maximum of theta_c over the shock angle). Air at
-    M = 6.8: 55.9 deg.
+    From the Taylor-Maccoll solutions (the maximum of theta_c over the shock angle). Notebook
+    07c saves it for the note's air test (``flow.max_cone_angle_deg``).
     """
     mach, gamma = _flow(mach, gamma)
     return _cone_table(mach, gamma)[2]
@@ -284,8 +285,8 @@ def prandtl_meyer_mach(nu_rad, gamma=1.4):
 def max_expansion_turn(mach, gamma=1.4):
     """Largest turn (radians) of an expansion from ``mach``: ``nu_max(gamma) - nu(M)``.
 
-    A larger turn would need a pressure below zero: the flow expands to vacuum. Air at
-    M = 6.8: 40.6 deg.
+    A larger turn would need a pressure below zero: the flow expands to vacuum. Notebook 07c
+    saves it for the note's air test (``flow.max_expansion_turn_deg``).
     """
     mach, gamma = _flow(mach, gamma)
     return float(gd.max_prandtl_meyer_angle(gamma) - gd.prandtl_meyer_angle(mach, gamma))

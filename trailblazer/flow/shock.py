@@ -123,8 +123,8 @@ def sonic_inclination_deg(mach, gamma=1.4):
         sin^2(delta*) = (p*/p02 - p_inf/p02) / (1 - p_inf/p02).
 
     Surfaces inclined more steeply than delta* carry subsonic flow; on a sphere the sonic
-    point then lies 90 deg - delta* from the stagnation point (about 44 deg at M = 6.8,
-    close to the 40-45 deg of exact blunt-body solutions).
+    point then lies 90 deg - delta* from the stagnation point (in air at hypersonic Mach
+    numbers this is close to the 40-45 deg of exact blunt-body solutions).
 
     Parameters
     ----------
