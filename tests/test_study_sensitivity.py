@@ -9,7 +9,8 @@ import pytest
 from trailblazer.flow.gasdynamics import cp_max
 from trailblazer.note import bodies, claims
 from trailblazer.note.conditions import medium, physical_boundary_angle_deg
-from trailblazer.note.study import afterbody, sensitivity
+from trailblazer.note.data import load_values
+from trailblazer.note.study import afterbody, sensitivity, tables
 from trailblazer.note.study.register import geometry_label, parameters
 from trailblazer.note.study.runner import _afterbody_task
 from trailblazer.note.study.statements import STATEMENTS
@@ -27,25 +28,40 @@ def geometry():
                                          "settings": {"afterbody_mesh": list(COARSE)}})
 
 
-def test_base_disk_axial_force_at_180_is_cp_max():
+def test_base_disk_axial_force_at_180_is_cp_max(fast_build):
     """At 180 deg the base disk faces the flow: |CA| = Cp,max (S = base area), for the body
-    alone and with the nozzle (its side lies in the lee); the antenna's skirt takes less."""
+    alone and with the nozzle (its side lies in the lee); the antenna's skirt takes less.
+    For notebook 07's geometry (cone reading, 0.80 R lip, the same mesh) the study's code
+    repeats notebook 07's own values, computed through its PanelSweep."""
     air = medium("air")
-    out = afterbody.near_base_outputs("model1", "cone", 0.8)     # notebook 07's geometry
+    after = load_values("afterbodies")
+    out = afterbody.near_base_outputs("model1", "cone",
+                                      after["antenna.lip_radius_over_base_radius"])
     ca = out["ca_at_180"]
     assert -ca["body"] == pytest.approx(cp_max(air.mach, air.gamma), rel=3e-3)
     assert ca["nozzle"] == pytest.approx(ca["body"], rel=1e-6)
-    # the register's C45 values for this geometry (notebook 07, 72 x 36): 1.820, 1.820, 1.211
-    assert [round(-ca[k], 3) for k in ("body", "nozzle", "nozzle_antenna")] == \
-        [1.820, 1.820, 1.211]
-    assert out["abs_ca_order_at_180"] == "body=nozzle>nozzle_antenna"
+    results = json.loads((fast_build / "results" / "07_aerodynamics_fig05_08.json").read_text())
+    panel = results["model1"]["panel"]
+    for k in ("body", "nozzle", "nozzle_antenna"):
+        assert ca[k] == pytest.approx(panel["ca_at_180"][k], rel=1e-4), k
+    assert out["abs_ca_order_at_180"] == panel["abs_ca_order_at_180"]
     assert out["ca_body_minus_antenna_at_180"] == pytest.approx(ca["body"] - ca["nozzle_antenna"])
+
+
+def test_geometry_table_has_every_geometry_once_per_claim(geometry):
+    table = tables.geometry_sensitivity_table(geometry)
+    for cid, entry in geometry.items():
+        rows = table[table["claim"] == cid]
+        listed = [g for cell in rows["antenna geometries"] for g in cell.split("; ")]
+        assert sorted(listed) == sorted(entry["readings"]), cid
+        assert rows["value"].is_unique, cid            # one row per distinct printed value
 
 
 def test_geometry_entries_cover_every_antenna_reading(geometry):
     assert set(geometry) == set(sensitivity.GEOMETRY_CLAIMS)
+    lips = next(p for p in parameters() if p.name == "lip_radius").readings
     for entry in geometry.values():
-        assert len(entry["readings"]) == 8           # 2 readings of 19.8 deg x 4 lip radii
+        assert len(entry["readings"]) == len(afterbody.BOUNDARY_READINGS) * len(lips)
         assert "primary" in entry["readings"]
     onsets = geometry["C76"]["readings"]
     # the axis reading puts the onset at the boundary angle itself (closed form), the cone
@@ -87,8 +103,9 @@ def test_scorecard_reads_the_entries(tmp_path, geometry, fast_build):
     card = claims.scorecard(tmp_path)
     assert not card["sensitivity_problems"]
     rows = {r["id"]: r for r in card["claims"]}
+    n_geometries = len(geometry["C45"]["readings"])
     for claim_id in ("C45", "C46", "C78", "C80"):
-        assert len(rows[claim_id]["sensitivity"]["study_readings"]) == 8, claim_id
+        assert len(rows[claim_id]["sensitivity"]["study_readings"]) == n_geometries, claim_id
     c66 = {r["label"]: r for r in rows["C66"]["sensitivity"]["study_readings"]}
     assert c66["cn_reading=ratio"]["outcome"] == "reproduced"     # 0.85 inside 0.6-1.0
     assert c66["primary"]["outcome"] == "not_reproduced"         # 1.2 outside

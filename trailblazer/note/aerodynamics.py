@@ -34,11 +34,23 @@ from trailblazer.aero.stability import (
 )
 from trailblazer.note import bodies
 
-__all__ = ["CONFIGURATIONS", "PanelSweep", "body_alone_summary", "air_extras", "panel_summary"]
+__all__ = ["CONFIGURATIONS", "SCAN_STEP_DEG", "CA_TIE_RTOL", "EFFECT_THRESHOLD", "PanelSweep",
+           "body_alone_summary", "air_extras", "panel_summary"]
 
 CONFIGURATIONS = bodies.CONFIGURATIONS
 #: Bracket of the maximum-CN searches, deg (the maxima lie near 75-90 deg, p. 7).
 CN_MAX_BRACKET_DEG = (30.0, 130.0)
+#: Scan step of the maximum, onset and trim searches, deg: each search then refines its
+#: bracket by Brent's method, so the step only has to separate neighbouring features.
+SCAN_STEP_DEG = 2.0
+#: |CA| values closer than this (relative) are tied in the orderings at 180 / 174 deg
+#: (claims C45, C46): the old centroid shadow rule moved the nozzle's |CA| at 180 deg by up
+#: to about 7 % between meshes (24 x 12 to 144 x 72); the converged rule ties body and nozzle
+#: to 1e-6, where the exact Newtonian values are equal, and the tolerance is kept as a margin.
+CA_TIE_RTOL = 0.05
+#: A coefficient difference below this is taken as "not measurable" when locating where the
+#: afterbodies begin to matter in the panel method (our choice, stated in the results).
+EFFECT_THRESHOLD = 0.02
 
 
 @dataclass

@@ -31,9 +31,10 @@ from trailblazer.aero.stability import (
     search_trims,
 )
 from trailblazer.flow.gasdynamics import cp_max
-from trailblazer.geometry.mesh import revolve
+from trailblazer.geometry.mesh import PANEL_MESH, revolve
 from trailblazer.geometry.shapes import Configuration, FlaredSkirt, skirt_length_for_boundary_angle
 from trailblazer.note import bodies, reentry
+from trailblazer.note.aerodynamics import CA_TIE_RTOL, EFFECT_THRESHOLD, SCAN_STEP_DEG
 from trailblazer.note.conditions import medium, physical_boundary_angle_deg
 from trailblazer.note.data import load_values
 from trailblazer.validate import check_choice, check_open_interval
@@ -44,16 +45,13 @@ __all__ = ["BOUNDARY_READINGS", "MEASURABLE_DIFFERENCE", "AFTERBODY_MESH", "CA_T
 
 BOUNDARY_READINGS = ("axis", "cone")
 #: A coefficient difference below this is "not measurable" (the threshold of notebook 07).
-MEASURABLE_DIFFERENCE = 0.02
+MEASURABLE_DIFFERENCE = EFFECT_THRESHOLD
 #: Mesh of the afterbody numbers: that of Figs. 5-8 (notebook 07), so that the cone reading
 #: with the 0.80 R lip repeats the numbers of the claims register.
-AFTERBODY_MESH = (72, 36)
+AFTERBODY_MESH = PANEL_MESH
 #: Where the largest normal force is sought, deg: Newtonian maxima of these bodies lie at
 #: 75-85 deg with or without afterbodies (notebook 07), the note's measured ones at 75-90.
 CN_MAX_SEARCH_DEG = (50.0, 110.0)
-#: |CA| values closer than this (relative) are tied in the orderings near 180 deg (the tie
-#: tolerance of notebook 07's claims C45 and C46).
-CA_TIE_RTOL = 0.05
 #: Where the trims near 180 deg are sought, deg: the claims ask whether a stable trim lies
 #: within 10 deg of 180 deg (C74, C75, C80, C81), so the search starts well below that.
 NEAR_BASE_DEG = (150.0, 180.0)
@@ -121,7 +119,8 @@ def _coefficients(model, which, lip, alpha, n_around, n_along):
 
 
 def afterbody_outputs(model: str, reading: str, lip_radius_over_base_radius: float, *,
-                      mesh: tuple[int, int] = AFTERBODY_MESH, scan_step_deg: float = 2.0) -> dict:
+                      mesh: tuple[int, int] = AFTERBODY_MESH,
+                      scan_step_deg: float = SCAN_STEP_DEG) -> dict:
     """The note's afterbody numbers (p. 7-8) for one geometry, from our panel theory (air).
 
     Returns
@@ -179,7 +178,8 @@ def afterbody_outputs(model: str, reading: str, lip_radius_over_base_radius: flo
 
 
 def near_base_outputs(model: str, reading: str, lip_radius_over_base_radius: float, *,
-                      mesh: tuple[int, int] = AFTERBODY_MESH, scan_step_deg: float = 2.0) -> dict:
+                      mesh: tuple[int, int] = AFTERBODY_MESH,
+                      scan_step_deg: float = SCAN_STEP_DEG) -> dict:
     """The note's statements near 180 deg (pp. 7-8) for one antenna geometry, panel theory, air.
 
     Returns

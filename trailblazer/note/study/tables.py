@@ -13,10 +13,11 @@ import pandas as pd
 from trailblazer.note.data import DATA_DIR
 from trailblazer.note.study import afterbody
 from trailblazer.note.study.register import parameters, reading_value, register_rows
+from trailblazer.note.study.sensitivity import GEOMETRY_CLAIMS
 from trailblazer.note.study.statements import STATEMENTS
 
 __all__ = ["register_table", "antenna_table", "summary_table", "feasible_table",
-           "tornado_rows", "register_digest"]
+           "tornado_rows", "register_digest", "geometry_sensitivity_table"]
 
 
 def register_digest() -> str:
@@ -104,4 +105,30 @@ def tornado_rows(result: dict) -> pd.DataFrame:
             for reading, value in alts:
                 rows.append({"statement": key, "parameter": name, "reading": str(reading),
                              "value": value, "primary_value": entry["primary"]})
+    return pd.DataFrame(rows)
+
+
+def _shown(value) -> str:
+    """A reading's value as the table prints it: trims to 0.1 deg, numbers to 3 decimals."""
+    if isinstance(value, list):
+        return ", ".join(f"{v:.1f}" for v in value) or "none"
+    return f"{value:.3f}" if isinstance(value, float) else str(value)
+
+
+def geometry_sensitivity_table(entries: dict) -> pd.DataFrame:
+    """The geometry claims' values over the antenna geometries, one row per printed value.
+
+    ``entries`` are the sensitivity entries (:func:`.sensitivity.geometry_entries`); each
+    row gives the claim, model, quantity, the value as printed and the geometries giving it.
+    """
+    rows = []
+    for cid, (model, key) in GEOMETRY_CLAIMS.items():
+        if cid not in entries:
+            continue
+        groups: dict[str, list] = {}
+        for label, value in entries[cid]["readings"].items():
+            groups.setdefault(_shown(value), []).append(label)
+        rows += [{"claim": cid, "model": model, "quantity": key.replace("_", " "),
+                  "value": value, "antenna geometries": "; ".join(labels)}
+                 for value, labels in groups.items()]
     return pd.DataFrame(rows)
