@@ -183,6 +183,19 @@ def test_search_first_exceedance_on_a_ramp_and_a_jump():
     assert search_first_exceedance_deg(step, -1.0, 0, 90) == 0.0
 
 
+def test_search_first_exceedance_stops_at_the_first_exceedance():
+    """The chunked scan evaluates nothing far beyond the crossing and finds the same root."""
+    seen = []
+
+    def ramp(a):
+        a = np.atleast_1d(np.asarray(a, dtype=float))
+        seen.extend(a.tolist())
+        return np.where(a > 30, 0.01 * (a - 30), 0.0)
+
+    assert search_first_exceedance_deg(ramp, 0.05, 0, 180, 1.0, 1e-8) == pytest.approx(35.0)
+    assert max(seen) < 40.0          # a whole-interval scan would have evaluated 180 deg
+
+
 def test_search_trims_of_minus_sin_2alpha():
     """Cm = -sin(2 alpha): stable at 0 and 180, unstable at 90, slope -2 per rad."""
     f = _vectorised(lambda a: -np.sin(np.radians(2 * a)))

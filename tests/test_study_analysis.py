@@ -29,8 +29,9 @@ def test_consistency_checks_are_judged_by_their_own_verdict():
     lb/ft^2) passes as 'consistent'; the judge counted only 'reproduced' and so never passed
     a consistency statement."""
     s = _statement("m1_max_q")
-    assert claim(s).group == "consistency"
-    assert judge(s, 10500.0) and not judge(s, 15000.0)
+    c = claim(s)
+    assert c.group == "consistency" and c.tolerance.rule == "le"
+    assert judge(s, 0.75 * c.note_value) and not judge(s, 1.07 * c.note_value)
 
 
 def test_accepted_intervals_and_tolerance_scales():
