@@ -8,6 +8,8 @@ import shutil
 import nbformat
 from conftest import ROOT, run_build
 
+from trailblazer.publish.pipeline import expected_seconds, longest_first
+
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 
 
@@ -28,6 +30,22 @@ def test_every_notebook_has_a_fast_parameter():
         tagged = [c for c in nb.cells if "parameters" in c.metadata.get("tags", [])]
         assert len(tagged) == 1, f"{path.name}: needs exactly one 'parameters' cell"
         assert "fast = False" in tagged[0].source, f"{path.name}: parameters must set fast = False"
+
+
+def test_every_notebook_states_its_run_time_and_the_longest_start_first(tmp_path):
+    for path in NOTEBOOKS:
+        assert expected_seconds(path) > 0.0, f"{path.name}: metadata.trailblazer.expected_seconds"
+    order = longest_first(NOTEBOOKS)
+    times = [expected_seconds(nb) for nb in order]
+    assert times == sorted(times, reverse=True)
+    # no or bad metadata: 0 s, after the others and among themselves by name
+    for name, meta in (("b.ipynb", {}), ("a.ipynb", {"trailblazer": {"expected_seconds": "x"}}),
+                       ("c.ipynb", {"trailblazer": {"expected_seconds": 5}}),
+                       ("d.ipynb", {"trailblazer": {"expected_seconds": float("nan")}})):
+        nb = nbformat.v4.new_notebook(metadata=meta)
+        nbformat.write(nb, tmp_path / name)
+    assert [nb.name for nb in longest_first(sorted(tmp_path.glob("*.ipynb")))] == [
+        "c.ipynb", "a.ipynb", "b.ipynb", "d.ipynb"]
 
 
 def test_broken_notebook_fails_the_build_and_is_named(tmp_path):

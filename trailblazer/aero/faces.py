@@ -8,6 +8,7 @@ angle of attack. Axes and signs: :mod:`trailblazer.aero` and :mod:`trailblazer.a
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -152,15 +153,17 @@ def exposed_faces(centroid, normal, vertices):
     facet_normal = hull.equations[:, :3]
     facet_offset = hull.equations[:, 3]
     tree = cKDTree(facet_normal)
-    exposed = np.zeros(len(normal), dtype=bool)
     # All hull facets whose normal is within 1e-8 of the face normal (coplanar facets of a
-    # flat base share one normal, so take every match, not only the nearest).
+    # flat base share one normal, so take every match, not only the nearest), as
+    # (face, facet) pairs.
     matches = tree.query_ball_point(normal, r=1e-8)
-    for j, candidates in enumerate(matches):
-        if candidates:
-            dist = facet_normal[candidates] @ centroid[j] + facet_offset[candidates]
-            exposed[j] = bool(np.any(np.abs(dist) <= 1e-8 * scale))
-    return exposed
+    counts = np.fromiter(map(len, matches), dtype=np.int64, count=len(matches))
+    face = np.repeat(np.arange(len(matches)), counts)
+    facet = np.fromiter(itertools.chain.from_iterable(matches), dtype=np.int64,
+                        count=int(counts.sum()))
+    dist = np.einsum("ij,ij->i", facet_normal[facet], centroid[face]) + facet_offset[facet]
+    on_plane = face[np.abs(dist) <= 1e-8 * scale]
+    return np.bincount(on_plane, minlength=len(normal)) > 0
 
 def _check_alpha(alpha_deg):
     alpha = check_range("alpha_deg", alpha_deg, 0.0, 180.0, unit="deg")

@@ -7,14 +7,20 @@ Moller-Trumbore test (Moller and Trumbore, "Fast, minimum storage ray-triangle
 intersection", J. Graphics Tools 2(1), 1997) specialised to parallel rays: the barycentric
 coordinates are computed in the projection plane, the ray parameter from the depths of the
 three vertices. Candidate triangles for each point come from a uniform grid over the
-projected triangles' bounding boxes, built once per flow direction with NumPy sorts, so
+projected triangles' bounding boxes, built once per flow direction by a counting sort, so
 the cost per direction is about proportional to the number of faces.
+
+The two loops (filling the grid, testing each point against its cell's triangles) are
+compiled by Numba; the arithmetic is the same double-precision sequence as NumPy's (no
+fast-math, no fused multiply-add), so every decision matches the vectorised form that
+``benchmarks/bench_raycast.py`` keeps as its reference.
 
 Units: any consistent length unit; directions are unit vectors.
 """
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 __all__ = ["projection_basis", "ParallelRays", "occluded"]
@@ -26,7 +32,6 @@ _DEPTH_TOL = 1e-9
 _EDGE_TOL = 1e-9
 # Target mean number of grid cells per projected triangle bounding box.
 _MAX_PAIRS_PER_FACE = 64
-_CHUNK_PAIRS = 2_000_000
 
 
 def projection_basis(direction):
@@ -53,8 +58,9 @@ def projection_basis(direction):
 
 def _grid(uv_tri, n_faces_hint):
     """Uniform grid over the projected triangles: return cell size, origin, shape, CSR."""
-    lo = uv_tri.min(axis=1)  # (m, 2) bounding boxes
-    hi = uv_tri.max(axis=1)
+    a, b, c = uv_tri[:, 0], uv_tri[:, 1], uv_tri[:, 2]
+    lo = np.minimum(np.minimum(a, b), c)  # (m, 2) bounding boxes
+    hi = np.maximum(np.maximum(a, b), c)
     origin = lo.min(axis=0)
     extent = hi.max(axis=0) - origin
     span = np.maximum(extent, 1e-300)
@@ -76,19 +82,62 @@ def _grid(uv_tri, n_faces_hint):
         i1 = np.clip(((hi - origin) / size).astype(np.int64), 0, shape - 1)
         width = i1 - i0 + 1
         counts = width[:, 0] * width[:, 1]
-    tri = np.repeat(np.arange(len(counts)), counts)
-    start = np.cumsum(counts) - counts
-    local = np.arange(counts.sum()) - np.repeat(start, counts)
-    wx = width[tri, 0]
-    ix = i0[tri, 0] + local % wx
-    iy = i0[tri, 1] + local // wx
-    cell = iy * shape[0] + ix
-    order = np.argsort(cell, kind="stable")
-    cell_tris = tri[order]
-    n_cells = int(shape[0] * shape[1])
-    cell_count = np.bincount(cell, minlength=n_cells)
-    cell_start = np.cumsum(cell_count) - cell_count
+    cell_tris, cell_start, cell_count = _fill_cells(i0, i1, int(shape[0]), int(shape[1]))
     return size, origin, shape, cell_tris, cell_start, cell_count
+
+
+@numba.njit(cache=True, nogil=True)
+def _fill_cells(i0, i1, nx, ny):
+    """CSR of the grid: the triangles of each cell in increasing order (a counting sort)."""
+    cell_count = np.zeros(nx * ny, dtype=np.int64)
+    for t in range(i0.shape[0]):
+        for iy in range(i0[t, 1], i1[t, 1] + 1):
+            for ix in range(i0[t, 0], i1[t, 0] + 1):
+                cell_count[iy * nx + ix] += 1
+    cell_start = np.zeros(nx * ny, dtype=np.int64)
+    total = 0
+    for c in range(nx * ny):
+        cell_start[c] = total
+        total += cell_count[c]
+    cell_tris = np.empty(total, dtype=np.int64)
+    fill = cell_start.copy()
+    for t in range(i0.shape[0]):
+        for iy in range(i0[t, 1], i1[t, 1] + 1):
+            for ix in range(i0[t, 0], i1[t, 0] + 1):
+                c = iy * nx + ix
+                cell_tris[fill[c]] = t
+                fill[c] += 1
+    return cell_tris, cell_start, cell_count
+
+
+@numba.njit(cache=True, nogil=True)
+def _occluded_cells(p_uv, p_depth, cxy, table, cell_tris, cell_start, cell_count, nx, ny,
+                    tri_index, self_map, edge_tol, depth_tol):
+    """For each point, whether a triangle of its grid cell blocks its ray (see ParallelRays).
+
+    ``self_map`` has one entry per point (the face it lies on) or none (no face skipped).
+    """
+    n = p_uv.shape[0]
+    hidden = np.zeros(n, dtype=np.bool_)
+    skip_self = self_map.shape[0] == n
+    for i in range(n):
+        ix, iy = cxy[i, 0], cxy[i, 1]
+        if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
+            continue
+        c = iy * nx + ix
+        pu, pv, pd = p_uv[i, 0], p_uv[i, 1], p_depth[i] + depth_tol
+        for j in range(cell_start[c], cell_start[c] + cell_count[c]):
+            t = cell_tris[j]
+            wu = pu - table[t, 0]
+            wv = pv - table[t, 1]
+            beta = wu * table[t, 2] + wv * table[t, 3]
+            gamma = wu * table[t, 4] + wv * table[t, 5]
+            if beta >= -edge_tol and gamma >= -edge_tol and beta + gamma <= 1.0 + edge_tol:
+                if table[t, 6] + beta * table[t, 7] + gamma * table[t, 8] > pd:
+                    if not skip_self or tri_index[t] != self_map[i]:
+                        hidden[i] = True
+                        break
+    return hidden
 
 
 class ParallelRays:
@@ -175,46 +224,14 @@ class ParallelRays:
         p_uv = pts @ self.basis
         p_depth = pts @ self.direction
         cxy = np.floor((p_uv - self.origin) / self.size).astype(np.int64)
-        inside_grid = np.all((cxy >= 0) & (cxy < self.shape), axis=1)
-        candidates = np.nonzero(inside_grid)[0]
-        cell = cxy[candidates, 1] * self.shape[0] + cxy[candidates, 0]
-        n_cand = self.cell_count[cell]
-        self_map = None if self_faces is None else np.asarray(self_faces, dtype=np.int64)
-        table, cell_tris, cell_start = self.table, self.cell_tris, self.cell_start
-        edge_tol = _EDGE_TOL
-        depth_tol = _DEPTH_TOL * self.scale
-        # Process origins in chunks so that no pair array exceeds _CHUNK_PAIRS entries.
-        bounds = np.cumsum(n_cand)
-        begin = 0
-        while begin < len(candidates):
-            limit = (bounds[begin - 1] if begin else 0) + _CHUNK_PAIRS
-            end = max(int(np.searchsorted(bounds, limit, side="right")), begin + 1)
-            sel = slice(begin, end)
-            counts = n_cand[sel]
-            total = int(counts.sum())
-            if total:
-                which = np.repeat(np.arange(begin, end), counts)
-                offsets = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
-                tri = cell_tris[np.repeat(cell_start[cell[sel]], counts) + offsets]
-                origin_id = candidates[which]
-                row = table[tri]
-                chosen = candidates[sel]
-                wu = np.repeat(p_uv[chosen, 0], counts) - row[:, 0]
-                wv = np.repeat(p_uv[chosen, 1], counts) - row[:, 1]
-                beta = wu * row[:, 2] + wv * row[:, 3]
-                gamma = wu * row[:, 4] + wv * row[:, 5]
-                inside = ((beta >= -edge_tol) & (gamma >= -edge_tol)
-                          & (beta + gamma <= 1.0 + edge_tol))
-                # Depth only for the few pairs whose projection overlaps.
-                row, beta, gamma = row[inside], beta[inside], gamma[inside]
-                origin_id, tri = origin_id[inside], tri[inside]
-                hit_depth = row[:, 6] + beta * row[:, 7] + gamma * row[:, 8]
-                hit = hit_depth > p_depth[origin_id] + depth_tol
-                if self_map is not None:
-                    hit &= self.tri_index[tri] != self_map[origin_id]
-                hidden[origin_id[hit]] = True
-            begin = end
-        return hidden
+        self_map = (np.zeros(0, dtype=np.int64) if self_faces is None
+                    else np.asarray(self_faces, dtype=np.int64).reshape(-1))
+        if self_faces is not None and len(self_map) != len(pts):
+            raise ValueError(f"self_faces has {len(self_map)} entries for {len(pts)} points")
+        return _occluded_cells(p_uv, p_depth, cxy, self.table, self.cell_tris,
+                               self.cell_start, self.cell_count, int(self.shape[0]),
+                               int(self.shape[1]), self.tri_index, self_map, _EDGE_TOL,
+                               _DEPTH_TOL * self.scale)
 
 
 def occluded(points, direction, vertices, faces, *, self_faces=None):

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import os
 import shutil
 import signal
@@ -308,6 +309,26 @@ def _stages(notebooks: list[Path]) -> list[list[Path]]:
     return [stage for stage in (first, last) if stage]
 
 
+def expected_seconds(notebook: Path) -> float:
+    """The notebook's full-build run time, s, from its metadata (0 when it gives none).
+
+    ``metadata.trailblazer.expected_seconds`` is the time the notebook took in a full build
+    on two cores; the build starts the longest notebooks first so that two workers finish
+    together (the order changes no result, only the wall time).
+    """
+    try:
+        meta = json.loads(notebook.read_text()).get("metadata", {}).get("trailblazer", {})
+        value = float(meta.get("expected_seconds", 0.0))
+    except (OSError, ValueError, TypeError, AttributeError):
+        return 0.0
+    return value if math.isfinite(value) and value > 0.0 else 0.0
+
+
+def longest_first(notebooks: list[Path]) -> list[Path]:
+    """``notebooks`` by :func:`expected_seconds`, longest first (ties: by name)."""
+    return sorted(notebooks, key=lambda nb: (-expected_seconds(nb), nb.name))
+
+
 def _later_stages(notebooks: list[Path], stage_index: int) -> list[Path]:
     """Notebooks of the stages after ``stage_index``: they read what the earlier ones wrote."""
     return [nb for stage in _stages(notebooks)[stage_index + 1:] for nb in stage]
@@ -409,7 +430,7 @@ def execute_notebooks(notebook_dir: Path, build_dir: Path, *, fast: bool,
     try:
         with _signals_raise():
             for stage_index, stage_all in enumerate(_stages(notebooks)):
-                stage = [nb for nb in stage_all if nb in selected]
+                stage = longest_first([nb for nb in stage_all if nb in selected])
                 upstream = _upstream(build_dir, earlier) if earlier else {}
                 earlier += stage_all
                 queue = []
