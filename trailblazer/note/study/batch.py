@@ -37,6 +37,9 @@ import numpy as np
 
 from trailblazer.motion.aero import AxisymmetricTableAero
 from trailblazer.motion.integrate import Simulation, initial_state_vector
+from trailblazer.note.study.batch_kernels import flight_terms as _flight_terms
+from trailblazer.note.study.batch_kernels import rhs as _rhs
+from trailblazer.note.study.batch_kernels import rhs_terms as _rhs_terms
 from trailblazer.units import FT, LBF_FT2
 from trailblazer.validate import check_greater, check_range
 
@@ -184,15 +187,12 @@ class _Atmosphere:
         self.sound = np.concatenate(a)
         self.ln_density = np.concatenate(lr)
         self.offset = np.asarray(index, dtype=np.int64) * n
+        self._arrays = (float(lo), float(step_m), int(n), self.offset, self.temperature,
+                        self.ln_density, self.sound)
 
-    def __call__(self, altitude_m):
-        x = np.minimum(np.maximum((altitude_m - self.h0) / self.dh, 0.0), self.n - 1.0)
-        i0 = np.minimum(x.astype(np.int64), self.n - 2)
-        w = x - i0
-        i = self.offset + i0
-        t, a, lr = self.temperature, self.sound, self.ln_density
-        return (t[i] + w * (t[i + 1] - t[i]), np.exp(lr[i] + w * (lr[i + 1] - lr[i])),
-                a[i] + w * (a[i + 1] - a[i]))
+    def arrays(self):
+        """Grid origin, step, nodes, offsets and the three tables, for the compiled loops."""
+        return self._arrays
 
 
 class _Tables:
@@ -220,22 +220,12 @@ class _Tables:
             stacked.append(np.stack(rows))
         self.flat = np.concatenate([t.reshape(3, -1) for t in stacked], axis=1)
         self.base = np.arange(len(cases)) * (self.nm * self.na)
+        self._arrays = (self.dalpha, int(self.na), np.ascontiguousarray(self.mach, dtype=float),
+                        self.base, np.ascontiguousarray(self.flat))
 
-    def __call__(self, alpha_deg, mach):
-        x = np.minimum(np.maximum(alpha_deg / self.dalpha, 0.0), self.na - 1.0)
-        i = np.minimum(x.astype(np.int64), self.na - 2)
-        w = x - i
-        m = np.minimum(np.maximum(mach, self.mach[0]), self.mach[-1])
-        j = np.minimum(np.searchsorted(self.mach, m, side="right") - 1, self.nm - 2)
-        wm = (m - self.mach[j]) / (self.mach[j + 1] - self.mach[j])
-        idx = self.base + j * self.na + i
-        t = self.flat
-        a, b = t[:, idx], t[:, idx + 1]
-        c, d = t[:, idx + self.na], t[:, idx + self.na + 1]
-        lo = a + w * (b - a)
-        hi = c + w * (d - c)
-        out = lo + wm * (hi - lo)
-        return out[0], out[1], out[2]
+    def arrays(self):
+        """Alpha step, alpha nodes, Mach grid, offsets and the stacked tables, for _rhs."""
+        return self._arrays
 
 
 class _Model:
@@ -256,71 +246,27 @@ class _Model:
         self.cmq = col("cmq_per_rad")
         self.atmosphere = atmosphere
         self.tables = _Tables(cases)
+        # per-trajectory constants of the right-hand side, one row each (see _rhs)
+        self.parameters = np.ascontiguousarray(np.stack([
+            1.0 / self.mass, self.ix, self.inv_it, self.xcg, self.diameter, self.area,
+            self.length, self.cmq]))
 
     def flight(self, y):
         """Air data of states ``y`` (13, K): altitude, total alpha (deg), speed, rho, T, a."""
-        rx, ry, rz, vx, vy, vz = y[0], y[1], y[2], y[3], y[4], y[5]
-        altitude = np.sqrt(rx * rx + ry * ry + rz * rz) - self.radius
-        speed = np.sqrt(vx * vx + vy * vy + vz * vz)
-        c = _dcm(y[6:10])
-        u = c[0][0] * vx + c[1][0] * vy + c[2][0] * vz
-        cross = np.hypot(c[0][1] * vx + c[1][1] * vy + c[2][1] * vz,
-                         c[0][2] * vx + c[1][2] * vy + c[2][2] * vz)
-        temperature, density, sound = self.atmosphere(altitude)
-        return altitude, np.degrees(np.arctan2(cross, u)), speed, density, temperature, sound
+        altitude, speed, u, v, w, temperature, ln_density, sound = _flight_terms(
+            y, self.radius, self.atmosphere.arrays())
+        cross = np.hypot(v, w)
+        return (altitude, np.degrees(np.arctan2(cross, u)), speed, np.exp(ln_density),
+                temperature, sound)
 
     def __call__(self, y):
-        rx, ry, rz, vx, vy, vz = y[0], y[1], y[2], y[3], y[4], y[5]
-        q0, q1, q2, q3 = y[6], y[7], y[8], y[9]
-        p, q, r = y[10], y[11], y[12]
-        r2 = rx * rx + ry * ry + rz * rz
-        rn = np.sqrt(r2)
-        k = -self.gm / (r2 * rn)
-        c = _dcm(y[6:10])
-        # velocity in the non-rolling axes (non-rolling planet: air velocity = inertial one)
-        u = c[0][0] * vx + c[1][0] * vy + c[2][0] * vz
-        v = c[0][1] * vx + c[1][1] * vy + c[2][1] * vz
-        w = c[0][2] * vx + c[1][2] * vy + c[2][2] * vz
+        # The arithmetic runs in two compiled loops; the transcendental functions (hypot,
+        # arctan2, exp) stay NumPy calls between them, so every bit is NumPy's.
+        u, v, w, ln_density, sound = _rhs_terms(y, self.radius, self.atmosphere.arrays())
         cross = np.hypot(v, w)
-        speed = np.sqrt(u * u + cross * cross)
-        _, density, sound = self.atmosphere(rn - self.radius)
         alpha_deg = np.degrees(np.arctan2(cross, u))
-        ca, cn, xcp = self.tables(alpha_deg, speed / sound)
-        qs = 0.5 * density * speed * speed * self.area
-        fn = -qs * cn / np.where(cross > 0.0, cross, np.inf)
-        fx, fy, fz = -qs * ca, fn * v, fn * w
-        arm = (self.xcg - xcp) * self.diameter
-        damping = qs * self.length * self.cmq * self.length / (2.0 * speed)
-        dy = np.empty_like(y)
-        dy[0:3] = y[3:6]
-        inv_m = 1.0 / self.mass
-        dy[3] = k * rx + (c[0][0] * fx + c[0][1] * fy + c[0][2] * fz) * inv_m
-        dy[4] = k * ry + (c[1][0] * fx + c[1][1] * fy + c[1][2] * fz) * inv_m
-        dy[5] = k * rz + (c[2][0] * fx + c[2][1] * fy + c[2][2] * fz) * inv_m
-        # frame kinematics with angular velocity (0, q, r): dq/dt = q * (0, 0, q, r) / 2
-        dy[6] = 0.5 * (-q2 * q - q3 * r)
-        dy[7] = 0.5 * (q2 * r - q3 * q)
-        dy[8] = 0.5 * (q0 * q - q1 * r)
-        dy[9] = 0.5 * (q0 * r + q1 * q)
-        # spin about the axis: no rolling moment, I_y = I_z, so p is constant
-        dy[10] = 0.0
-        # Euler's equations in non-rolling axes: I_t dq/dt = M_y - I_x p r, I_t dr/dt = ...
-        h_spin = self.ix * p
-        dy[11] = (-arm * fz + damping * q - h_spin * r) * self.inv_it
-        dy[12] = (arm * fy + damping * r + h_spin * q) * self.inv_it
-        return dy
-
-
-def _dcm(quaternion):
-    """Body -> inertial DCM rows of quaternions (4, K), normalised: c[i][j] arrays (K,)."""
-    q0, q1, q2, q3 = quaternion
-    s = 2.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-    xx, yy, zz = s * q1 * q1, s * q2 * q2, s * q3 * q3
-    xy, xz, yz = s * q1 * q2, s * q1 * q3, s * q2 * q3
-    wx, wy, wz = s * q0 * q1, s * q0 * q2, s * q0 * q3
-    return ((1 - (yy + zz), xy - wz, xz + wy),
-            (xy + wz, 1 - (xx + zz), yz - wx),
-            (xz - wy, yz + wx, 1 - (xx + yy)))
+        return _rhs(y, u, v, w, cross, alpha_deg, np.exp(ln_density), sound, self.gm,
+                    self.parameters, self.tables.arrays())
 
 
 class _Extrema:

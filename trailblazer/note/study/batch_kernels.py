@@ -1,0 +1,174 @@
+"""Compiled loops of the batched right-hand side (:mod:`trailblazer.note.study.batch`).
+
+The batch integrator evaluates the engine's equations for K trajectories at once. In NumPy
+each evaluation was about a hundred array operations on arrays of K elements, so for the
+few tens of runs of a study batch the cost was the calls, not the arithmetic. These Numba
+loops do the arithmetic of one evaluation element by element, in the order the NumPy
+expressions did it (no fast-math, so no reassociation and no fused multiply-add): every
+result is the same double. The transcendental functions (``hypot``, ``arctan2``, ``exp``)
+are not here: NumPy evaluates them between the loops, because its SIMD implementations
+may differ from the C library's that Numba would call in the last bit.
+
+Each function takes the state ``y`` of shape (13, K) (SI, see
+:mod:`trailblazer.motion.integrate`) and the tables of
+:class:`~trailblazer.note.study.batch._Atmosphere` and ``_Tables``, packed as tuples.
+A non-finite input gives NaN outputs (the batch then ends that run as "non-finite").
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+__all__ = ["flight_terms", "rhs_terms", "rhs"]
+
+
+@numba.njit(cache=True, inline="always")
+def _clamp(x, lo, hi):
+    """np.minimum(np.maximum(x, lo), hi) for a number x that is not NaN."""
+    m = x if x >= lo else lo
+    return m if m <= hi else hi
+
+
+@numba.njit(cache=True, inline="always")
+def _dcm(q0, q1, q2, q3):
+    """Body -> inertial DCM of a quaternion, normalised, row by row (as batch._dcm did)."""
+    s = 2.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    xx, yy, zz = s * q1 * q1, s * q2 * q2, s * q3 * q3
+    xy, xz, yz = s * q1 * q2, s * q1 * q3, s * q2 * q3
+    wx, wy, wz = s * q0 * q1, s * q0 * q2, s * q0 * q3
+    return (1 - (yy + zz), xy - wz, xz + wy,
+            xy + wz, 1 - (xx + zz), yz - wx,
+            xz - wy, yz + wx, 1 - (xx + yy))
+
+
+@numba.njit(cache=True, inline="always")
+def _air(altitude, atmosphere):
+    """Temperature, ln(density) and speed of sound at ``altitude`` (the tables' lerp)."""
+    h0, dh, n, offset_k, temperature, ln_density, sound = atmosphere
+    xa = (altitude - h0) / dh
+    if not (xa == xa):
+        return math.nan, math.nan, math.nan
+    x = _clamp(xa, 0.0, n - 1.0)
+    i0 = min(np.int64(x), n - 2)
+    w = x - i0
+    i = offset_k + i0
+    return (temperature[i] + w * (temperature[i + 1] - temperature[i]),
+            ln_density[i] + w * (ln_density[i + 1] - ln_density[i]),
+            sound[i] + w * (sound[i + 1] - sound[i]))
+
+
+@numba.njit(cache=True)
+def flight_terms(y, radius, atmosphere):
+    """Altitude, speed, the velocity in non-rolling axes (u, v, w), T, ln(rho) and a."""
+    k = y.shape[1]
+    out = np.empty((8, k))
+    offsets = atmosphere[3]
+    for j in range(k):
+        rx, ry, rz, vx, vy, vz = y[0, j], y[1, j], y[2, j], y[3, j], y[4, j], y[5, j]
+        c = _dcm(y[6, j], y[7, j], y[8, j], y[9, j])
+        altitude = math.sqrt(rx * rx + ry * ry + rz * rz) - radius
+        t, ln_rho, a = _air(altitude, (atmosphere[0], atmosphere[1], atmosphere[2],
+                                       offsets[j], atmosphere[4], atmosphere[5],
+                                       atmosphere[6]))
+        out[0, j] = altitude
+        out[1, j] = math.sqrt(vx * vx + vy * vy + vz * vz)
+        out[2, j] = c[0] * vx + c[3] * vy + c[6] * vz
+        out[3, j] = c[1] * vx + c[4] * vy + c[7] * vz
+        out[4, j] = c[2] * vx + c[5] * vy + c[8] * vz
+        out[5, j], out[6, j], out[7, j] = t, ln_rho, a
+    return out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7]
+
+
+@numba.njit(cache=True)
+def rhs_terms(y, radius, atmosphere):
+    """The velocity in non-rolling axes (u, v, w), ln(density) and speed of sound."""
+    k = y.shape[1]
+    out = np.empty((5, k))
+    offsets = atmosphere[3]
+    for j in range(k):
+        rx, ry, rz, vx, vy, vz = y[0, j], y[1, j], y[2, j], y[3, j], y[4, j], y[5, j]
+        c = _dcm(y[6, j], y[7, j], y[8, j], y[9, j])
+        rn = math.sqrt(rx * rx + ry * ry + rz * rz)
+        _, ln_rho, a = _air(rn - radius, (atmosphere[0], atmosphere[1], atmosphere[2],
+                                          offsets[j], atmosphere[4], atmosphere[5],
+                                          atmosphere[6]))
+        out[0, j] = c[0] * vx + c[3] * vy + c[6] * vz
+        out[1, j] = c[1] * vx + c[4] * vy + c[7] * vz
+        out[2, j] = c[2] * vx + c[5] * vy + c[8] * vz
+        out[3, j], out[4, j] = ln_rho, a
+    return out[0], out[1], out[2], out[3], out[4]
+
+
+@numba.njit(cache=True)
+def rhs(y, u, v, w, cross, alpha_deg, density, sound, gm, parameters, tables):
+    """dy/dt of the batch (13, K), from the terms above and NumPy's hypot, arctan2 and exp.
+
+    ``parameters`` rows: 1/mass, roll inertia, 1/transverse inertia, x_cg/d, d, reference
+    area, reference length, Cmq. ``tables``: alpha step, alpha nodes, Mach grid, per-run
+    offsets and the stacked (CA, CN, x_cp/d) tables, as ``batch._Tables``.
+    """
+    dalpha, na, mach_grid, base, flat = tables
+    nm = mach_grid.shape[0]
+    k = y.shape[1]
+    dy = np.empty_like(y)
+    for j in range(k):
+        rx, ry, rz = y[0, j], y[1, j], y[2, j]
+        q0, q1, q2, q3 = y[6, j], y[7, j], y[8, j], y[9, j]
+        p, q, r = y[10, j], y[11, j], y[12, j]
+        r2 = rx * rx + ry * ry + rz * rz
+        rn = math.sqrt(r2)
+        kg = -gm / (r2 * rn)
+        c = _dcm(q0, q1, q2, q3)
+        speed = math.sqrt(u[j] * u[j] + cross[j] * cross[j])
+        # tables: linear in alpha on the uniform grid, then in Mach (clamped at both ends)
+        mach = speed / sound[j]
+        xa = alpha_deg[j] / dalpha
+        if not (xa == xa and mach == mach):
+            for row in range(13):
+                dy[row, j] = math.nan
+            continue
+        x = _clamp(xa, 0.0, na - 1.0)
+        i = min(np.int64(x), na - 2)
+        wa = x - i
+        m = _clamp(mach, mach_grid[0], mach_grid[nm - 1])
+        count = 0
+        while count < nm and mach_grid[count] <= m:
+            count += 1
+        jm = min(count - 1, nm - 2)
+        wm = (m - mach_grid[jm]) / (mach_grid[jm + 1] - mach_grid[jm])
+        idx = base[j] + jm * na + i
+        coeff = np.empty(3)
+        for row in range(3):
+            a_, b_ = flat[row, idx], flat[row, idx + 1]
+            c_, d_ = flat[row, idx + na], flat[row, idx + na + 1]
+            lo = a_ + wa * (b_ - a_)
+            hi = c_ + wa * (d_ - c_)
+            coeff[row] = lo + wm * (hi - lo)
+        ca, cn, xcp = coeff[0], coeff[1], coeff[2]
+        inv_m, ix, inv_it = parameters[0, j], parameters[1, j], parameters[2, j]
+        xcg, diameter, area = parameters[3, j], parameters[4, j], parameters[5, j]
+        length, cmq = parameters[6, j], parameters[7, j]
+        qs = 0.5 * density[j] * speed * speed * area
+        fn = -qs * cn / (cross[j] if cross[j] > 0.0 else math.inf)
+        fx, fy, fz = -qs * ca, fn * v[j], fn * w[j]
+        arm = (xcg - xcp) * diameter
+        damping = qs * length * cmq * length / (2.0 * speed)
+        dy[0, j], dy[1, j], dy[2, j] = y[3, j], y[4, j], y[5, j]
+        dy[3, j] = kg * rx + (c[0] * fx + c[1] * fy + c[2] * fz) * inv_m
+        dy[4, j] = kg * ry + (c[3] * fx + c[4] * fy + c[5] * fz) * inv_m
+        dy[5, j] = kg * rz + (c[6] * fx + c[7] * fy + c[8] * fz) * inv_m
+        # frame kinematics with angular velocity (0, q, r): dq/dt = q * (0, 0, q, r) / 2
+        dy[6, j] = 0.5 * (-q2 * q - q3 * r)
+        dy[7, j] = 0.5 * (q2 * r - q3 * q)
+        dy[8, j] = 0.5 * (q0 * q - q1 * r)
+        dy[9, j] = 0.5 * (q0 * r + q1 * q)
+        # spin about the axis: no rolling moment, I_y = I_z, so p is constant
+        dy[10, j] = 0.0
+        # Euler's equations in non-rolling axes: I_t dq/dt = M_y - I_x p r, I_t dr/dt = ...
+        h_spin = ix * p
+        dy[11, j] = (-arm * fz + damping * q - h_spin * r) * inv_it
+        dy[12, j] = (arm * fy + damping * r + h_spin * q) * inv_it
+    return dy
