@@ -81,3 +81,20 @@ def test_batch_rejects_other_planets_and_aero():
         case_from_simulation(replace(sim, planet=WGS84_J2))
     with pytest.raises(ValueError, match="step_s"):
         run_batch([case_from_simulation(sim)], step_s=1.0)
+
+
+def test_a_non_finite_run_ends_alone_and_leaves_its_neighbours_unchanged():
+    """A NaN in one state ends that run as 'non-finite'; the other runs of the batch give
+    exactly (bit for bit) what they give alone: each trajectory follows its own arithmetic."""
+    point = primary_point()
+    good = trajectories.batch_case(point, "model1", True)
+    y0 = good.y0.copy()
+    y0[4] = np.nan
+    bad = replace(good, y0=y0)
+    together = run_batch([bad, good], duration_s=2.0, thresholds_deg=(10.0,))
+    alone = run_batch([good], duration_s=2.0, thresholds_deg=(10.0,))[0]
+    assert together[0].status == "non-finite"
+    assert together[1].status == alone.status == "time limit"
+    for key, values in alone.coarse.items():
+        assert together[1].coarse[key].tobytes() == values.tobytes(), key
+    assert together[1].max_deg.tobytes() == alone.max_deg.tobytes()
