@@ -4,14 +4,15 @@ Plain script (no asserts on time)::
 
     python benchmarks/bench_raycast.py [n_around n_along]
 
-``trailblazer.geometry.raycast.ParallelRays`` fills its grid and tests each point against
-its cell's triangles in two Numba loops. Until December 2026 both were vectorised NumPy: a
-stable argsort of (triangle, cell) pairs for the grid, and chunked arrays of (point,
-triangle) pairs for the queries. That form is kept below, as ``NumpyRays``, to show what the
+``trailblazer.geometry.raycast.ParallelRays`` builds its triangle table, fills its grid and
+tests each point against its cell's triangles in Numba loops. Until December 2026 all three
+were vectorised NumPy: masked column stacks for the table, a stable argsort of (triangle,
+cell) pairs for the grid, and chunked arrays of (point, triangle) pairs for the queries. That form is kept below, as ``NumpyRays``, to show what the
 compiled loops buy and that they decide every ray the same way: the script casts the rays the
 panel method casts (every vertex of every facing, non-exposed face, at 0-180 deg every 5 deg)
-on the afterbody meshes of Figs. 5-8 and counts the rays the two forms decide differently
-(the goal is none), then reports the time of each for building the grids and for querying.
+on the afterbody meshes of Figs. 5-8 and counts the grids whose arrays (triangle table,
+cells) are not bit-identical and the rays the two forms decide differently (the goal is
+none for both), then reports the time of each for building the grids and for querying.
 """
 
 from __future__ import annotations
@@ -62,15 +63,32 @@ def _numpy_grid(uv_tri, n_faces_hint):
 
 
 class NumpyRays(raycast.ParallelRays):
-    """ParallelRays with the grid and the queries of the vectorised NumPy form."""
+    """ParallelRays with the triangle table, the grid and the queries of the NumPy form."""
 
     def __init__(self, direction, vertices, faces):
-        grid = raycast._grid
-        raycast._grid = _numpy_grid
-        try:
-            super().__init__(direction, vertices, faces)
-        finally:
-            raycast._grid = grid
+        verts = np.asarray(vertices, dtype=float)
+        tris = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+        d = np.asarray(direction, dtype=float)
+        d = d / np.linalg.norm(d)
+        self.basis = np.stack(raycast.projection_basis(d), axis=1)
+        self.direction = d
+        self.scale = float(np.ptp(verts, axis=0).max()) or 1.0
+        uv, depth = verts @ self.basis, verts @ d
+        a = uv[tris[:, 0]]
+        v0, v1 = uv[tris[:, 1]] - a, uv[tris[:, 2]] - a
+        det = v0[:, 0] * v1[:, 1] - v0[:, 1] * v1[:, 0]
+        keep = np.abs(det) > (1e-14 * self.scale * self.scale)
+        self.empty = not np.any(keep)
+        if self.empty:
+            return
+        self.tri_index = np.nonzero(keep)[0]
+        da, inv_det = depth[tris[keep, 0]], 1.0 / det[keep]
+        self.table = np.column_stack([
+            a[keep], v1[keep, 1] * inv_det, -v1[keep, 0] * inv_det,
+            -v0[keep, 1] * inv_det, v0[keep, 0] * inv_det,
+            da, depth[tris[keep, 1]] - da, depth[tris[keep, 2]] - da])
+        (self.size, self.origin, self.shape, self.cell_tris, self.cell_start,
+         self.cell_count) = _numpy_grid(uv[tris[keep]], len(self.tri_index))
 
     def occluded(self, points, *, self_faces=None):
         pts = np.asarray(points, dtype=float).reshape(-1, 3)
@@ -130,29 +148,36 @@ def main(argv):
     raycast.ParallelRays([1.0, 0.0, 0.0], np.eye(3), [[0, 1, 2]]).occluded(np.zeros((1, 3)))
     print(f"mesh {mesh[0]} x {mesh[1]}, {len(ALPHA)} angles, vertex and centroid rays")
     total = {"numpy": [0.0, 0.0], "numba": [0.0, 0.0]}
-    n_rays = n_differ = 0
+    n_rays = n_differ = n_grids = n_grids_differ = 0
     for model, config in CASES:
         g = face_geometry(configuration_mesh(model, config, *mesh))
         for direction, verts, cents, idx in _rays(g):
-            answers = {}
+            answers, built = {}, {}
             for name, kind in (("numpy", NumpyRays), ("numba", raycast.ParallelRays)):
                 t0 = time.perf_counter()
-                rays = kind(direction, g.vertices, g.faces)
+                rays = built[name] = kind(direction, g.vertices, g.faces)
                 t1 = time.perf_counter()
                 answers[name] = (rays.occluded(verts), rays.occluded(cents, self_faces=idx))
                 t2 = time.perf_counter()
                 total[name][0] += t1 - t0
                 total[name][1] += t2 - t1
+            n_grids += 1
+            n_grids_differ += any(
+                np.asarray(getattr(built["numpy"], key)).tobytes()
+                != np.asarray(getattr(built["numba"], key)).tobytes()
+                for key in ("tri_index", "table", "size", "origin", "shape", "cell_tris",
+                            "cell_start", "cell_count"))
             n_rays += len(verts) + len(cents)
             n_differ += int(np.sum(answers["numpy"][0] != answers["numba"][0])
                             + np.sum(answers["numpy"][1] != answers["numba"][1]))
+    print(f"grids built: {n_grids}; with any array not bit-identical: {n_grids_differ} (goal 0)")
     print(f"rays cast: {n_rays}; decided differently by the two forms: {n_differ} (goal 0)")
     for name, (build, query) in total.items():
         print(f"  {name:5s}: grids {build:6.2f} s, queries {query:6.2f} s")
     (nb, nq), (cb, cq) = total["numpy"], total["numba"]
     print(f"  compiled / NumPy: grids {nb / cb:.1f} times faster, queries {nq / cq:.1f} "
           f"times faster, together {(nb + nq) / (cb + cq):.1f}")
-    return 1 if n_differ else 0
+    return 1 if n_differ or n_grids_differ else 0
 
 
 if __name__ == "__main__":

@@ -7,7 +7,7 @@ failed request and no request off the local server; every image shows and has a 
 alt text; each notebook page shows as many images as its executed notebook has PNG outputs;
 no page shows unrendered Markdown (table pipes, ``:::`` fences) or placeholder text, and
 none is wider than the window or has a code block, table or figure wider than its column;
-the search page finds "Newtonian" offline. Screenshots of the figure pages go to
+the search page finds "Newtonian" offline. Full-page screenshots of every page go to
 ``screenshots/`` inside the build directory (``build/screenshots`` for the real build).
 
 The checker itself is tested on broken copies: a book with one image link broken, and small
@@ -134,7 +134,8 @@ def test_every_toc_page_loads_cleanly_offline(built_book, chromium):
     for report in reports:
         if report.name in figure_pages:
             assert report.images == expected[report.name]
-            assert report.screenshot is not None and report.screenshot.stat().st_size > 0
+        # every page is photographed, for the reader who checks the book by eye
+        assert report.screenshot is not None and report.screenshot.stat().st_size > 0
 
 
 def test_checker_reports_a_broken_image_link(built_book, chromium, tmp_path):

@@ -518,8 +518,7 @@ def check_book(html_dir: Path, pages: Iterable[str], *,
         Document name -> the number of images its main content must show (see
         :func:`expected_image_counts`); pages not in the mapping are not counted.
     screenshot_dir : pathlib.Path, optional
-        Write ``<name>.png`` (``/`` becomes ``__``) here for every page with an expected
-        image count above zero.
+        Write a full-page screenshot ``<name>.png`` (``/`` becomes ``__``) of every page here.
     search_term : str or None
         Word the search page must find; ``None`` skips the search check.
     forbidden_text : iterable of str
@@ -552,7 +551,7 @@ def check_book(html_dir: Path, pages: Iterable[str], *,
                         continue
                     expected = expected_images.get(name)
                     shot = None
-                    if screenshot_dir is not None and expected:
+                    if screenshot_dir is not None:
                         shot = Path(screenshot_dir) / f"{name.replace('/', '__')}.png"
                     page = context.new_page()
                     try:

@@ -56,11 +56,9 @@ def projection_basis(direction):
     return e1, e2
 
 
-def _grid(uv_tri, n_faces_hint):
-    """Uniform grid over the projected triangles: return cell size, origin, shape, CSR."""
-    a, b, c = uv_tri[:, 0], uv_tri[:, 1], uv_tri[:, 2]
-    lo = np.minimum(np.minimum(a, b), c)  # (m, 2) bounding boxes
-    hi = np.maximum(np.maximum(a, b), c)
+def _grid(lo, hi, n_faces_hint):
+    """Uniform grid over the projected triangles' bounding boxes ``lo``, ``hi`` (m, 2):
+    return cell size, origin, shape and the CSR of the triangles in each cell."""
     origin = lo.min(axis=0)
     extent = hi.max(axis=0) - origin
     span = np.maximum(extent, 1e-300)
@@ -69,21 +67,73 @@ def _grid(uv_tri, n_faces_hint):
     size = np.sqrt(span[0] * span[1] / max(n_faces_hint, 1))
     median_side = np.median(np.maximum(hi - lo, 0.0), axis=0).max()
     size = max(size, median_side, float(span.max()) / 4096.0)
-    shape = np.maximum(np.ceil(span / size).astype(np.int64), 1)
-    i0 = np.clip(((lo - origin) / size).astype(np.int64), 0, shape - 1)
-    i1 = np.clip(((hi - origin) / size).astype(np.int64), 0, shape - 1)
-    width = i1 - i0 + 1
-    counts = width[:, 0] * width[:, 1]
-    while counts.sum() > _MAX_PAIRS_PER_FACE * len(counts) and size < span.max():
+    while True:
+        shape = np.maximum(np.ceil(span / size).astype(np.int64), 1)
+        i0, i1, pairs = _cell_ranges(lo, hi, origin, size, shape)
+        if not (pairs > _MAX_PAIRS_PER_FACE * len(lo) and size < span.max()):
+            break
         # A few huge boxes (triangles seen edge-on, long fans): coarsen the grid.
         size *= 2.0
-        shape = np.maximum(np.ceil(span / size).astype(np.int64), 1)
-        i0 = np.clip(((lo - origin) / size).astype(np.int64), 0, shape - 1)
-        i1 = np.clip(((hi - origin) / size).astype(np.int64), 0, shape - 1)
-        width = i1 - i0 + 1
-        counts = width[:, 0] * width[:, 1]
     cell_tris, cell_start, cell_count = _fill_cells(i0, i1, int(shape[0]), int(shape[1]))
     return size, origin, shape, cell_tris, cell_start, cell_count
+
+
+@numba.njit(cache=True, nogil=True)
+def _triangles(uv, depth, tris, min_det):
+    """Triangles of projected area above ``min_det``: their indices, the query table (one
+    row each: vertex a (u, v), the edge vectors over det, the depth of a and its increments
+    along the two edges) and their projected bounding boxes."""
+    m = tris.shape[0]
+    keep = np.empty(m, dtype=np.int64)
+    n = 0
+    for t in range(m):
+        a, b, c = tris[t, 0], tris[t, 1], tris[t, 2]
+        v0u, v0v = uv[b, 0] - uv[a, 0], uv[b, 1] - uv[a, 1]
+        v1u, v1v = uv[c, 0] - uv[a, 0], uv[c, 1] - uv[a, 1]
+        if abs(v0u * v1v - v0v * v1u) > min_det:
+            keep[n] = t
+            n += 1
+    keep = keep[:n]
+    table = np.empty((n, 9))
+    lo = np.empty((n, 2))
+    hi = np.empty((n, 2))
+    for k in range(n):
+        t = keep[k]
+        a, b, c = tris[t, 0], tris[t, 1], tris[t, 2]
+        au, av = uv[a, 0], uv[a, 1]
+        v0u, v0v = uv[b, 0] - au, uv[b, 1] - av
+        v1u, v1v = uv[c, 0] - au, uv[c, 1] - av
+        inv_det = 1.0 / (v0u * v1v - v0v * v1u)
+        da = depth[a]
+        table[k, 0], table[k, 1] = au, av
+        table[k, 2], table[k, 3] = v1v * inv_det, -v1u * inv_det
+        table[k, 4], table[k, 5] = -v0v * inv_det, v0u * inv_det
+        table[k, 6], table[k, 7], table[k, 8] = da, depth[b] - da, depth[c] - da
+        for axis in range(2):
+            pa, pb, pc = uv[a, axis], uv[b, axis], uv[c, axis]
+            low = pa if pa <= pb else pb
+            high = pa if pa >= pb else pb
+            lo[k, axis] = low if low <= pc else pc
+            hi[k, axis] = high if high >= pc else pc
+    return keep, table, lo, hi
+
+
+@numba.njit(cache=True, nogil=True)
+def _cell_ranges(lo, hi, origin, size, shape):
+    """First and last grid cell of each box (clipped to the grid) and the number of pairs."""
+    m = lo.shape[0]
+    i0 = np.empty((m, 2), dtype=np.int64)
+    i1 = np.empty((m, 2), dtype=np.int64)
+    pairs = 0
+    for t in range(m):
+        for axis in range(2):
+            top = shape[axis] - 1
+            first = np.int64((lo[t, axis] - origin[axis]) / size)
+            last = np.int64((hi[t, axis] - origin[axis]) / size)
+            i0[t, axis] = min(max(first, 0), top)
+            i1[t, axis] = min(max(last, 0), top)
+        pairs += (i1[t, 0] - i0[t, 0] + 1) * (i1[t, 1] - i0[t, 1] + 1)
+    return i0, i1, pairs
 
 
 @numba.njit(cache=True, nogil=True)
@@ -177,28 +227,14 @@ class ParallelRays:
             return
         uv = verts @ self.basis
         depth = verts @ d
-        a = uv[tris[:, 0]]
-        v0 = uv[tris[:, 1]] - a
-        v1 = uv[tris[:, 2]] - a
-        det = v0[:, 0] * v1[:, 1] - v0[:, 1] * v1[:, 0]
-        keep = np.abs(det) > (1e-14 * self.scale * self.scale)
-        if not np.any(keep):
+        keep, self.table, lo, hi = _triangles(uv, depth, tris,
+                                              1e-14 * self.scale * self.scale)
+        if len(keep) == 0:
             return
         self.empty = False
-        self.tri_index = np.nonzero(keep)[0]
-        da = depth[tris[keep, 0]]
-        inv_det = 1.0 / det[keep]
-        # One row per kept triangle, gathered once per candidate pair: vertex a (u, v), the
-        # two edge vectors pre-divided by det (so beta and gamma need no division), and the
-        # depth of a with the depth increments along the two edges.
-        self.table = np.column_stack([
-            a[keep],
-            v1[keep, 1] * inv_det, -v1[keep, 0] * inv_det,
-            -v0[keep, 1] * inv_det, v0[keep, 0] * inv_det,
-            da, depth[tris[keep, 1]] - da, depth[tris[keep, 2]] - da,
-        ])
+        self.tri_index = keep
         (self.size, self.origin, self.shape, self.cell_tris, self.cell_start,
-         self.cell_count) = _grid(uv[tris[keep]], len(self.tri_index))
+         self.cell_count) = _grid(lo, hi, len(keep))
 
     def occluded(self, points, *, self_faces=None):
         """Return which points are hidden: the ray from each point along the direction hits a face.
