@@ -1,4 +1,5 @@
-"""Timing of the ray caster: the compiled loops against the vectorised NumPy form they replaced.
+"""Timing of the ray caster: the compiled loops against the vectorised NumPy form they
+replaced.
 
 Plain script (no asserts on time)::
 
@@ -7,12 +8,13 @@ Plain script (no asserts on time)::
 ``trailblazer.geometry.raycast.ParallelRays`` builds its triangle table, fills its grid and
 tests each point against its cell's triangles in Numba loops. Until December 2026 all three
 were vectorised NumPy: masked column stacks for the table, a stable argsort of (triangle,
-cell) pairs for the grid, and chunked arrays of (point, triangle) pairs for the queries. That form is kept below, as ``NumpyRays``, to show what the
-compiled loops buy and that they decide every ray the same way: the script casts the rays the
-panel method casts (every vertex of every facing, non-exposed face, at 0-180 deg every 5 deg)
-on the afterbody meshes of Figs. 5-8 and counts the grids whose arrays (triangle table,
-cells) are not bit-identical and the rays the two forms decide differently (the goal is
-none for both), then reports the time of each for building the grids and for querying.
+cell) pairs for the grid, and chunked arrays of (point, triangle) pairs for the queries.
+That form is kept below, as ``NumpyRays``, to show what the compiled loops buy and that they
+decide every ray the same way: the script casts the rays the panel method casts (every
+vertex of every facing, non-exposed face, at 0-180 deg every 5 deg) on the afterbody meshes
+of Figs. 5-8 and counts the grids whose arrays (triangle table, cells) are not bit-identical
+and the rays the two forms decide differently (the goal is none for both), then reports the
+time of each for building the grids and for querying.
 """
 
 from __future__ import annotations
