@@ -71,3 +71,40 @@ def test_nesc_brick_damping():
                 q * 0.02 * 0.2 * (-1 * 0.2 * 0.2 / (2 * speed)),
                 q * 0.02 * 0.1 * (-1 * 0.3 * 0.1 / (2 * speed))]
     np.testing.assert_allclose(moment, expected, rtol=1e-12)
+
+
+def test_scalar_table_interpolation_is_numpys_bit_for_bit():
+    """The 1-D table lookup of AxisymmetricTableAero (one bisection for CA, CN and x_cp)
+    against np.interp itself, at nodes, between them, outside the grid, at its ends and
+    for NaN, on the note's 1-deg grid and on random uneven grids."""
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    from trailblazer.motion.aero import _interp_rows
+
+    def check(x, xp, rows):
+        ours = _interp_rows(x, list(xp), [list(r) for r in rows])
+        ref = [float(np.interp(x, xp, r)) for r in rows]
+        assert np.array(ours).tobytes() == np.array(ref).tobytes(), (x, ours, ref)
+
+    rng = np.random.default_rng(7)
+    grid = np.arange(0.0, 181.0, 1.0)
+    rows = rng.normal(size=(3, grid.size))
+    rows[2, 40:60] = 0.37                        # flat stretch: equal neighbours
+    for x in np.r_[grid, grid[:-1] + 0.5, rng.uniform(-5.0, 185.0, 400), -1.0, 181.0,
+                   np.nextafter(180.0, 0.0), np.nextafter(0.0, 1.0)]:
+        check(float(x), grid, rows)
+    check(math.nan, grid, rows)
+
+    floats = st.floats(-1e3, 1e3, allow_nan=False)
+
+    @settings(max_examples=300, deadline=None)
+    @given(st.lists(floats, min_size=2, max_size=12, unique=True), floats,
+           st.lists(st.floats(-1e6, 1e6, allow_nan=False), min_size=12, max_size=12))
+    def random_grids(nodes, x, values):
+        xp = np.sort(np.array(nodes))
+        fp = np.array(values[:len(xp)])
+        check(x, xp, [fp, fp[::-1].copy()])
+        check(float(xp[len(xp) // 2]), xp, [fp])
+
+    random_grids()

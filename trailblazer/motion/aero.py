@@ -19,6 +19,7 @@ nose, y right, z down), ``air`` being an
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass, field
 
@@ -160,6 +161,37 @@ class Drag:
         return np.array([k * u, k * v, k * w]), moment
 
 
+def _interp_rows(x, xp, rows):
+    """``np.interp(x, xp, row)`` of each row for one float ``x``, bit for bit, as floats.
+
+    One bisection serves the rows; each value is NumPy's (numpy/_core/src/multiarray/
+    compiled_base.c, ``arr_interp``): the end values outside the grid and at its last node,
+    the node value where ``x`` is a node, else ``slope * (x - xp[j]) + fp[j]`` with
+    ``slope = (fp[j+1] - fp[j]) / (xp[j+1] - xp[j])`` and NumPy's fallbacks for NaN.
+    ``tests/test_motion_aero.py`` compares it with ``np.interp``.
+    """
+    if x != x:
+        return tuple(math.nan for _ in rows)
+    j = bisect.bisect_right(xp, x) - 1
+    if j < 0:
+        return tuple(fp[0] for fp in rows)
+    if j >= len(xp) - 1:
+        return tuple(fp[-1] for fp in rows)
+    x0, x1 = xp[j], xp[j + 1]
+    if x0 == x:
+        return tuple(fp[j] for fp in rows)
+    out = []
+    for fp in rows:
+        slope = (fp[j + 1] - fp[j]) / (x1 - x0)
+        value = slope * (x - x0) + fp[j]
+        if value != value:
+            value = slope * (x - x1) + fp[j + 1]
+            if value != value and fp[j] == fp[j + 1]:
+                value = fp[j]
+        out.append(value)
+    return tuple(out)
+
+
 @dataclass(frozen=True)
 class AxisymmetricTableAero:
     """Body of revolution: CA, CN, centre of pressure vs total angle of attack; constant Cmq.
@@ -230,6 +262,9 @@ class AxisymmetricTableAero:
         object.__setattr__(self, "_alpha", alpha)
         object.__setattr__(self, "_tables", tuple(
             np.asarray(getattr(self, n), dtype=float) for n in ("ca", "cn", "xcp_over_diameter")))
+        # the same numbers as Python floats, for the scalar interpolation of 1-D tables
+        object.__setattr__(self, "_alpha_list", alpha.tolist())
+        object.__setattr__(self, "_table_lists", tuple(t.tolist() for t in self._tables))
 
     def coefficients(self, alpha_deg, mach=None):
         """CA, CN, x_cp/d at total angle ``alpha_deg`` (deg) and ``mach`` (2-D tables only)."""
@@ -240,7 +275,7 @@ class AxisymmetricTableAero:
                 f"(max {self._alpha[-1]:.1f} deg)"
             )
         if self.mach is None:
-            return tuple(float(np.interp(a, self._alpha, t)) for t in self._tables)
+            return _interp_rows(a, self._alpha_list, self._table_lists)
         m = min(max(float(mach), self.mach[0]), self.mach[-1])
         j = int(np.searchsorted(self.mach, m, side="right")) - 1
         j = min(max(j, 0), len(self.mach) - 2)

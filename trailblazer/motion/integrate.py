@@ -308,6 +308,10 @@ def _altitude(planet, time_s, r_eci):
     angle = planet.rotation_rate_rad_s * time_s
     c, s = math.cos(angle), math.sin(angle)
     r_ecef = (c * r_eci[0] + s * r_eci[1], -s * r_eci[0] + c * r_eci[1], r_eci[2])
+    if planet.flattening == 0.0:
+        # geodetic_from_ecef's height on a sphere, without its latitude and longitude
+        p = np.hypot(r_ecef[0], r_ecef[1])
+        return float(np.sqrt(p * p + r_ecef[2] * r_ecef[2]) - planet.equatorial_radius_m)
     return float(geodetic_from_ecef(planet, r_ecef)[2])
 
 
