@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 from trailblazer.validate import check_finite, check_greater, check_range
@@ -125,64 +126,130 @@ class _Surface:
         return (xr[:, 0], xr[:, 1], np.full(len(t), self.normal[0]),
                 np.full(len(t), self.normal[1]))
 
-    def reachable(self, px, py2, dx, margin):
-        """False where the ray from x = ``px`` along x-direction ``dx``, at squared distance
-        >= ``py2`` from the axis, cannot meet this surface (its box widened by ``margin``).
 
-        Along the ray x moves monotonically with the sign of dx (x = px + t dx, t > 0), and
-        the distance from the axis, sqrt(py^2 + (pz + t dz)^2), never falls below |py|.
-        """
-        x_lo, x_hi = self.box_x
-        away = ((dx <= 0.0) & (px < x_lo - margin)) | ((dx >= 0.0) & (px > x_hi + margin))
-        return ~away & (py2 <= (self.box_r + margin) ** 2)
+# Surface kinds in the packed table of :class:`_Outline`.
+_PLANE, _CONE, _SPHERE = 0.0, 1.0, 2.0
 
-    def hit(self, px, py, pz, dx, dz, eps):
-        """True where the ray p + t d, d = (dx, 0, dz) unit, meets this surface at t > eps."""
-        if self.kind == "plane":
-            with np.errstate(divide="ignore", invalid="ignore"):
-                t = (self.x0 - px) / dx
-                rho2 = py * py + (pz + t * dz) ** 2
-            return (np.abs(dx) > 1e-14) & (t > eps) & (rho2 >= self.r_lo**2) & (
-                rho2 <= self.r_hi**2)
-        if self.kind == "cone":
-            m, c0 = self.slope, self.c0
-            w = c0 + m * px
-            a = dz * dz - m * m * dx * dx
-            b = 2.0 * (pz * dz - m * dx * w)
-            c = py * py + pz * pz - w * w
-        else:
-            qx = px - self.xc
-            a = np.ones_like(px)
-            b = 2.0 * (qx * dx + pz * dz)
-            c = qx * qx + py * py + pz * pz - self.radius**2
-        out = np.zeros(len(px), dtype=bool)
-        for t in _roots(a, b, c):
-            ok = np.isfinite(t) & (t > eps)
-            hx = px + t * dx
-            if self.kind == "cone":
-                ok &= (hx >= self.x_lo) & (hx <= self.x_hi)
+
+class _Outline(tuple):
+    """The surfaces of an outline (a tuple of :class:`_Surface`) with their ray-hit
+    parameters packed for the compiled test :func:`_hit_kernel`.
+
+    Row j of ``table``: kind, the reach bounds x_lo - margin, x_hi + margin and
+    (r_max + margin)^2 of the box test, then plane: x0, r_lo^2, r_hi^2; cone: slope, c0,
+    x_lo, x_hi; sphere: x_c, R^2. Every entry is the Python float the NumPy form used.
+    """
+
+    def __new__(cls, surfaces, eps):
+        self = super().__new__(cls, surfaces)
+        margin = _REACH_MARGIN * eps
+        table = np.zeros((len(self), 8))
+        for j, surf in enumerate(self):
+            x_lo, x_hi = surf.box_x
+            row = [x_lo - margin, x_hi + margin, (surf.box_r + margin) ** 2]
+            if surf.kind == "plane":
+                row = [_PLANE, *row, surf.x0, surf.r_lo**2, surf.r_hi**2]
+            elif surf.kind == "cone":
+                row = [_CONE, *row, surf.slope, surf.c0, surf.x_lo, surf.x_hi]
             else:
-                rho = np.hypot(py, pz + t * dz)
-                ang = np.arctan2(rho, hx - self.xc)
-                ok &= (ang >= self.a_lo) & (ang <= self.a_hi)
-            out |= ok
-        return out
+                row = [_SPHERE, *row, surf.xc, surf.radius**2]
+            table[j, :len(row)] = row
+        self.table = table
+        sphere = table[:, 0] == _SPHERE
+        self.n_sphere = int(np.sum(sphere))
+        # angular extent of each sphere, indexed by surface number
+        self.a_lo = np.array([getattr(s, "a_lo", np.nan) for s in self])
+        self.a_hi = np.array([getattr(s, "a_hi", np.nan) for s in self])
+        return self
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _roots(a, b, c):
     """Both real roots of a t^2 + b t + c = 0 (NaN where none), cancellation-free."""
-    a = np.broadcast_to(np.asarray(a, dtype=float), np.shape(b))
     disc = b * b - 4.0 * a * c
     real = disc >= 0.0
-    sq = np.sqrt(np.where(real, disc, 0.0))
-    q = -0.5 * (b + np.where(b >= 0.0, sq, -sq))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        linear = np.abs(a) < 1e-14
-        t1 = np.where(linear, np.where(b != 0.0, -c / b, np.nan), q / a)
-        t2 = np.where(linear, np.nan, c / q)
-    t1 = np.where(real, t1, np.nan)
-    t2 = np.where(real, t2, np.nan)
+    sq = math.sqrt(disc if real else 0.0)
+    q = -0.5 * (b + (sq if b >= 0.0 else -sq))
+    if abs(a) < 1e-14:
+        t1 = -c / b if b != 0.0 else np.nan
+        t2 = np.nan
+    else:
+        t1 = q / a
+        t2 = c / q
+    if not real:
+        return np.nan, np.nan
     return t1, t2
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _hit_kernel(px, py, pz, dx, dz, eps, table, n_sphere):
+    """Upstream rays p + t d, d = (dx, 0, dz) unit, against the outline's surfaces.
+
+    Returns whether a plane or cone is met at t > eps, and for the spheres the candidate
+    hits still to be checked against their angular extent: ray, surface, z and x - x_c of
+    the hit point. A ray is tested only against the surfaces whose box it can reach: x moves
+    monotonically along it with the sign of dx, and its distance from the axis never falls
+    below |py|. The arithmetic is that of the NumPy form, operation for operation (no
+    fast-math); the sphere's extent needs arctan2 and hypot, which stay in NumPy.
+    """
+    n = px.shape[0]
+    hidden = np.zeros(n, dtype=np.bool_)
+    cand_ray = np.empty(2 * n * n_sphere, dtype=np.int64)
+    cand_surf = np.empty(2 * n * n_sphere, dtype=np.int64)
+    cand_z = np.empty(2 * n * n_sphere)
+    cand_x = np.empty(2 * n * n_sphere)
+    n_cand = 0
+    for i in range(n):
+        x, y, z, ex, ez = px[i], py[i], pz[i], dx[i], dz[i]
+        y2 = y * y
+        for sweep in range(2):          # planes and cones first, then the spheres
+            for j in range(table.shape[0]):
+                kind = table[j, 0]
+                if (kind == _SPHERE) != (sweep == 1):
+                    continue
+                away = (ex <= 0.0 and x < table[j, 1]) or (ex >= 0.0 and x > table[j, 2])
+                if away or not y2 <= table[j, 3]:
+                    continue
+                if kind == _PLANE:
+                    t = (table[j, 4] - x) / ex
+                    w = z + t * ez
+                    rho2 = y * y + w * w
+                    if (abs(ex) > 1e-14 and t > eps and rho2 >= table[j, 5]
+                            and rho2 <= table[j, 6]):
+                        hidden[i] = True
+                        break
+                    continue
+                if kind == _CONE:
+                    m, c0 = table[j, 4], table[j, 5]
+                    w = c0 + m * x
+                    a = ez * ez - m * m * ex * ex
+                    b = 2.0 * (z * ez - m * ex * w)
+                    c = y * y + z * z - w * w
+                else:
+                    qx = x - table[j, 4]
+                    a = 1.0
+                    b = 2.0 * (qx * ex + z * ez)
+                    c = qx * qx + y * y + z * z - table[j, 5]
+                t1, t2 = _roots(a, b, c)
+                for t in (t1, t2):
+                    if not (math.isfinite(t) and t > eps):
+                        continue
+                    hx = x + t * ex
+                    if kind == _CONE:
+                        if hx >= table[j, 6] and hx <= table[j, 7]:
+                            hidden[i] = True
+                    else:
+                        cand_ray[n_cand] = i
+                        cand_surf[n_cand] = j
+                        cand_z[n_cand] = z + t * ez
+                        cand_x[n_cand] = hx - table[j, 4]
+                        n_cand += 1
+                if hidden[i]:
+                    break
+            if hidden[i]:
+                break
+    return (hidden, cand_ray[:n_cand], cand_surf[:n_cand], cand_z[:n_cand],
+            cand_x[:n_cand])
 
 
 def _lit(surfaces, x, r, nx, nr, phi, ca, sa, eps, *, sin_phi=None, cos_phi=None):
@@ -203,17 +270,18 @@ def _lit(surfaces, x, r, nx, nr, phi, ca, sa, eps, *, sin_phi=None, cos_phi=None
 
 
 def _hidden(surfaces, px, py, pz, dx, dz, eps):
-    """True where the upstream ray from (px, py, pz) along (dx, 0, dz) meets a surface."""
-    hidden = np.zeros(len(px), dtype=bool)
-    py2 = py * py
-    for surf in surfaces:
-        # Only rays that can reach the surface's box are traced: x moves monotonically
-        # along the ray (with the sign of dx) and its distance from the axis never falls
-        # below |py|. The skipped rays have no hit (see _Surface.reachable).
-        todo = np.nonzero(~hidden & surf.reachable(px, py2, dx, _REACH_MARGIN * eps))[0]
-        if len(todo) == 0:
-            continue
-        hidden[todo] = surf.hit(px[todo], py[todo], pz[todo], dx[todo], dz[todo], eps)
+    """True where the upstream ray from (px, py, pz) along (dx, 0, dz) meets a surface.
+
+    ``surfaces`` is an :class:`_Outline`. Planes and cones are decided in
+    :func:`_hit_kernel`; a sphere hit counts where its polar angle about the centre,
+    arctan2(hypot(y, z), x - x_c), lies within the segment's extent.
+    """
+    hidden, ray, surf, hz, hx = _hit_kernel(px, py, pz, dx, dz, eps, surfaces.table,
+                                            surfaces.n_sphere)
+    if len(ray):
+        ang = np.arctan2(np.hypot(py[ray], hz), hx)
+        on = (ang >= surfaces.a_lo[surf]) & (ang <= surfaces.a_hi[surf])
+        hidden[ray[on]] = True
     return hidden
 
 
@@ -456,9 +524,9 @@ def coefficients(config, alpha_deg, cp_max, moment_center_x, ref_area, ref_lengt
     segments = list(config.segments()) if hasattr(config, "segments") else list(config)
     if not segments:
         raise ValueError("config must be a Configuration or a non-empty list of Segments")
-    surfaces = [_Surface(s) for s in segments]
     corners = np.array([s.start for s in segments] + [s.end for s in segments], dtype=float)
     eps = 1e-9 * float(np.ptp(corners, axis=0).max() or 1.0)
+    surfaces = _Outline([_Surface(s) for s in segments], eps)
     per_seg, errors = _integrate(surfaces, np.radians(alpha), cp_max, xm, ref_area,
                                  ref_length, int(n_phi), tol, int(n_cells), eps)
 
