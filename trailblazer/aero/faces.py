@@ -8,7 +8,6 @@ angle of attack. Axes and signs: :mod:`trailblazer.aero` and :mod:`trailblazer.a
 
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -128,8 +127,9 @@ def exposed_faces(centroid, normal, vertices):
     The supporting planes are the facets of the convex hull of the vertices (Qhull,
     Barber, Dobkin and Huhdanpaa, ACM TOMS 22, 1996, through :class:`scipy.spatial.ConvexHull`).
     A face is exposed if a hull facet has its outward normal (to 1e-8) and its centroid lies
-    on that facet's plane (to 1e-8 of the mesh size). A face that matches no facet is
-    treated as not exposed, which costs time but never changes a result.
+    on that facet's plane (to 1e-8 of the mesh size); the pairs of close normals come from
+    two k-d trees (:meth:`scipy.spatial.cKDTree.sparse_distance_matrix`). A face that
+    matches no facet is treated as not exposed, which costs time but never changes a result.
 
     Parameters
     ----------
@@ -150,17 +150,16 @@ def exposed_faces(centroid, normal, vertices):
     except (QhullError, ValueError):
         # Flat or degenerate meshes (a single disk): no volume, so no hull facets.
         return np.zeros(len(normal), dtype=bool)
-    facet_normal = hull.equations[:, :3]
-    facet_offset = hull.equations[:, 3]
-    tree = cKDTree(facet_normal)
-    # All hull facets whose normal is within 1e-8 of the face normal (coplanar facets of a
-    # flat base share one normal, so take every match, not only the nearest), as
-    # (face, facet) pairs.
-    matches = tree.query_ball_point(normal, r=1e-8)
-    counts = np.fromiter(map(len, matches), dtype=np.int64, count=len(matches))
-    face = np.repeat(np.arange(len(matches)), counts)
-    facet = np.fromiter(itertools.chain.from_iterable(matches), dtype=np.int64,
-                        count=int(counts.sum()))
+    # Coplanar hull facets (the triangles of a flat base) repeat one plane equation: each
+    # distinct plane is tested once.
+    planes = np.unique(hull.equations, axis=0)
+    facet_normal = planes[:, :3]
+    facet_offset = planes[:, 3]
+    # All (face, plane) pairs whose normals are within 1e-8 (a face may match several
+    # planes of nearly the same normal, so take every match, not only the nearest).
+    pairs = cKDTree(normal).sparse_distance_matrix(cKDTree(facet_normal), 1e-8,
+                                                   output_type="ndarray")
+    face, facet = pairs["i"].astype(np.int64), pairs["j"].astype(np.int64)
     dist = np.einsum("ij,ij->i", facet_normal[facet], centroid[face]) + facet_offset[facet]
     on_plane = face[np.abs(dist) <= 1e-8 * scale]
     return np.bincount(on_plane, minlength=len(normal)) > 0

@@ -56,33 +56,105 @@ def projection_basis(direction):
     return e1, e2
 
 
-def _grid(uv_tri, n_faces_hint):
-    """Uniform grid over the projected triangles: return cell size, origin, shape, CSR."""
-    a, b, c = uv_tri[:, 0], uv_tri[:, 1], uv_tri[:, 2]
-    lo = np.minimum(np.minimum(a, b), c)  # (m, 2) bounding boxes
-    hi = np.maximum(np.maximum(a, b), c)
-    origin = lo.min(axis=0)
-    extent = hi.max(axis=0) - origin
-    span = np.maximum(extent, 1e-300)
+@numba.njit(cache=True, nogil=True)
+def _size(verts):
+    """Largest extent of the vertices along x, y or z (``np.ptp(verts, axis=0).max()``)."""
+    size = 0.0
+    for c in range(verts.shape[1]):
+        size = max(size, verts[:, c].max() - verts[:, c].min())
+    return size
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _triangles(uv, depth, tris, det_tol):
+    """Projected triangles: the kept ones, their row of the query table, their boxes.
+
+    A triangle is kept where its projected area is not zero (|det| > ``det_tol``). Row of
+    ``table``: vertex a (u, v), the two edge vectors pre-divided by det (so beta and gamma
+    need no division), the depth of a and the depth increments along the two edges.
+    ``lo``, ``hi``: the kept triangles' bounding boxes in (u, v).
+    """
+    m = tris.shape[0]
+    det = np.empty(m)
+    n_keep = 0
+    for t in range(m):
+        i, j, k = tris[t, 0], tris[t, 1], tris[t, 2]
+        v0u, v0v = uv[j, 0] - uv[i, 0], uv[j, 1] - uv[i, 1]
+        v1u, v1v = uv[k, 0] - uv[i, 0], uv[k, 1] - uv[i, 1]
+        det[t] = v0u * v1v - v0v * v1u
+        if abs(det[t]) > det_tol:
+            n_keep += 1
+    tri_index = np.empty(n_keep, dtype=np.int64)
+    table = np.empty((n_keep, 9))
+    lo = np.empty((n_keep, 2))
+    hi = np.empty((n_keep, 2))
+    row = 0
+    for t in range(m):
+        if not abs(det[t]) > det_tol:
+            continue
+        i, j, k = tris[t, 0], tris[t, 1], tris[t, 2]
+        v0u, v0v = uv[j, 0] - uv[i, 0], uv[j, 1] - uv[i, 1]
+        v1u, v1v = uv[k, 0] - uv[i, 0], uv[k, 1] - uv[i, 1]
+        inv_det = 1.0 / det[t]
+        da = depth[i]
+        table[row, 0] = uv[i, 0]
+        table[row, 1] = uv[i, 1]
+        table[row, 2] = v1v * inv_det
+        table[row, 3] = -v1u * inv_det
+        table[row, 4] = -v0v * inv_det
+        table[row, 5] = v0u * inv_det
+        table[row, 6] = da
+        table[row, 7] = depth[j] - da
+        table[row, 8] = depth[k] - da
+        for c in range(2):
+            lo[row, c] = min(min(uv[i, c], uv[j, c]), uv[k, c])
+            hi[row, c] = max(max(uv[i, c], uv[j, c]), uv[k, c])
+        tri_index[row] = t
+        row += 1
+    return tri_index, table, lo, hi
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _cells(lo, hi, origin, size, span):
+    """Grid shape and each box's first and last cell (i0, i1) for cells of side ``size``."""
+    shape = np.empty(2, dtype=np.int64)
+    for c in range(2):
+        shape[c] = max(np.int64(np.ceil(span[c] / size)), 1)
+    m = lo.shape[0]
+    i0 = np.empty((m, 2), dtype=np.int64)
+    i1 = np.empty((m, 2), dtype=np.int64)
+    total = 0
+    for t in range(m):
+        for c in range(2):
+            i0[t, c] = min(max(np.int64((lo[t, c] - origin[c]) / size), 0), shape[c] - 1)
+            i1[t, c] = min(max(np.int64((hi[t, c] - origin[c]) / size), 0), shape[c] - 1)
+        total += (i1[t, 0] - i0[t, 0] + 1) * (i1[t, 1] - i0[t, 1] + 1)
+    return shape, i0, i1, total
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _grid(lo, hi):
+    """Uniform grid over the projected triangles' boxes: cell size, origin, shape, CSR."""
+    m = lo.shape[0]
+    origin = np.empty(2)
+    span = np.empty(2)
+    side = np.empty((m, 2))
+    for c in range(2):
+        origin[c] = lo[:, c].min()
+        span[c] = max(hi[:, c].max() - origin[c], 1e-300)
+        for t in range(m):
+            side[t, c] = max(hi[t, c] - lo[t, c], 0.0)
     # Cell size near the typical triangle size: about one cell per face over the area,
     # never smaller than the median bounding-box side (long slivers would flood the grid).
-    size = np.sqrt(span[0] * span[1] / max(n_faces_hint, 1))
-    median_side = np.median(np.maximum(hi - lo, 0.0), axis=0).max()
-    size = max(size, median_side, float(span.max()) / 4096.0)
-    shape = np.maximum(np.ceil(span / size).astype(np.int64), 1)
-    i0 = np.clip(((lo - origin) / size).astype(np.int64), 0, shape - 1)
-    i1 = np.clip(((hi - origin) / size).astype(np.int64), 0, shape - 1)
-    width = i1 - i0 + 1
-    counts = width[:, 0] * width[:, 1]
-    while counts.sum() > _MAX_PAIRS_PER_FACE * len(counts) and size < span.max():
+    size = np.sqrt(span[0] * span[1] / max(m, 1))
+    median_side = max(np.median(side[:, 0]), np.median(side[:, 1]))
+    size = max(size, median_side, span.max() / 4096.0)
+    shape, i0, i1, total = _cells(lo, hi, origin, size, span)
+    while total > _MAX_PAIRS_PER_FACE * m and size < span.max():
         # A few huge boxes (triangles seen edge-on, long fans): coarsen the grid.
         size *= 2.0
-        shape = np.maximum(np.ceil(span / size).astype(np.int64), 1)
-        i0 = np.clip(((lo - origin) / size).astype(np.int64), 0, shape - 1)
-        i1 = np.clip(((hi - origin) / size).astype(np.int64), 0, shape - 1)
-        width = i1 - i0 + 1
-        counts = width[:, 0] * width[:, 1]
-    cell_tris, cell_start, cell_count = _fill_cells(i0, i1, int(shape[0]), int(shape[1]))
+        shape, i0, i1, total = _cells(lo, hi, origin, size, span)
+    cell_tris, cell_start, cell_count = _fill_cells(i0, i1, shape[0], shape[1])
     return size, origin, shape, cell_tris, cell_start, cell_count
 
 
@@ -170,35 +242,20 @@ class ParallelRays:
         e1, e2 = projection_basis(d)
         self.basis = np.stack([e1, e2], axis=1)  # (3, 2)
         self.direction = d
-        self.scale = float(np.ptp(verts, axis=0).max()) if len(verts) else 1.0
+        self.scale = _size(verts) if len(verts) else 1.0
         self.scale = self.scale or 1.0
         self.empty = True
         if len(tris) == 0:
             return
         uv = verts @ self.basis
         depth = verts @ d
-        a = uv[tris[:, 0]]
-        v0 = uv[tris[:, 1]] - a
-        v1 = uv[tris[:, 2]] - a
-        det = v0[:, 0] * v1[:, 1] - v0[:, 1] * v1[:, 0]
-        keep = np.abs(det) > (1e-14 * self.scale * self.scale)
-        if not np.any(keep):
+        self.tri_index, self.table, lo, hi = _triangles(uv, depth, tris,
+                                                         1e-14 * self.scale * self.scale)
+        if len(self.tri_index) == 0:
             return
         self.empty = False
-        self.tri_index = np.nonzero(keep)[0]
-        da = depth[tris[keep, 0]]
-        inv_det = 1.0 / det[keep]
-        # One row per kept triangle, gathered once per candidate pair: vertex a (u, v), the
-        # two edge vectors pre-divided by det (so beta and gamma need no division), and the
-        # depth of a with the depth increments along the two edges.
-        self.table = np.column_stack([
-            a[keep],
-            v1[keep, 1] * inv_det, -v1[keep, 0] * inv_det,
-            -v0[keep, 1] * inv_det, v0[keep, 0] * inv_det,
-            da, depth[tris[keep, 1]] - da, depth[tris[keep, 2]] - da,
-        ])
         (self.size, self.origin, self.shape, self.cell_tris, self.cell_start,
-         self.cell_count) = _grid(uv[tris[keep]], len(self.tri_index))
+         self.cell_count) = _grid(lo, hi)
 
     def occluded(self, points, *, self_faces=None):
         """Return which points are hidden: the ray from each point along the direction hits a face.
