@@ -182,15 +182,85 @@ def _roots(a, b, c):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _reaches(x, y2, ex, table, j):
+    """Whether the ray from x (squared distance ``y2`` >= py^2 from the axis) along x-direction
+    ``ex`` can meet the box of surface j: x moves monotonically along the ray with the sign
+    of ex, and the distance from the axis never falls below |py|."""
+    away = (ex <= 0.0 and x < table[j, 1]) or (ex >= 0.0 and x > table[j, 2])
+    return not away and y2 <= table[j, 3]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _blocked(x, y, z, ex, ez, eps, table):
+    """Whether the ray (x, y, z) + t (ex, 0, ez) meets a plane or cone of ``table`` at t > eps."""
+    y2 = y * y
+    for j in range(table.shape[0]):
+        kind = table[j, 0]
+        if kind == _SPHERE or not _reaches(x, y2, ex, table, j):
+            continue
+        if kind == _PLANE:
+            t = (table[j, 4] - x) / ex
+            w = z + t * ez
+            rho2 = y * y + w * w
+            if abs(ex) > 1e-14 and t > eps and rho2 >= table[j, 5] and rho2 <= table[j, 6]:
+                return True
+            continue
+        m, c0 = table[j, 4], table[j, 5]
+        w = c0 + m * x
+        a = ez * ez - m * m * ex * ex
+        b = 2.0 * (z * ez - m * ex * w)
+        c = y * y + z * z - w * w
+        for t in _roots(a, b, c):
+            if math.isfinite(t) and t > eps:
+                hx = x + t * ex
+                if hx >= table[j, 6] and hx <= table[j, 7]:
+                    return True
+    return False
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _sphere_roots(x, y, z, ex, ez, eps, table, j):
+    """The two ray parameters where the ray meets the whole sphere j (NaN: none at t > eps)."""
+    qx = x - table[j, 4]
+    b = 2.0 * (qx * ex + z * ez)
+    c = qx * qx + y * y + z * z - table[j, 5]
+    t1, t2 = _roots(1.0, b, c)
+    ok1 = math.isfinite(t1) and t1 > eps
+    ok2 = math.isfinite(t2) and t2 > eps
+    return (t1 if ok1 else np.nan), (t2 if ok2 else np.nan)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _trace(x, y, z, ex, ez, eps, table, ray, cand_ray, cand_surf, cand_z, cand_x, n_cand):
+    """One ray: True if a plane or cone blocks it; else its sphere hits are appended to the
+    candidate arrays (ray number ``ray``, surface, z and x - x_c of the hit) from ``n_cand``
+    on. Returns (blocked, new candidate count)."""
+    if _blocked(x, y, z, ex, ez, eps, table):
+        return True, n_cand
+    y2 = y * y
+    for j in range(table.shape[0]):
+        if table[j, 0] != _SPHERE or not _reaches(x, y2, ex, table, j):
+            continue
+        for t in _sphere_roots(x, y, z, ex, ez, eps, table, j):
+            if not math.isnan(t):
+                cand_ray[n_cand] = ray
+                cand_surf[n_cand] = j
+                cand_z[n_cand] = z + t * ez
+                cand_x[n_cand] = (x + t * ex) - table[j, 4]
+                n_cand += 1
+    return False, n_cand
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _hit_kernel(px, py, pz, dx, dz, eps, table, n_sphere):
     """Upstream rays p + t d, d = (dx, 0, dz) unit, against the outline's surfaces.
 
     Returns whether a plane or cone is met at t > eps, and for the spheres the candidate
     hits still to be checked against their angular extent: ray, surface, z and x - x_c of
-    the hit point. A ray is tested only against the surfaces whose box it can reach: x moves
-    monotonically along it with the sign of dx, and its distance from the axis never falls
-    below |py|. The arithmetic is that of the NumPy form, operation for operation (no
-    fast-math); the sphere's extent needs arctan2 and hypot, which stay in NumPy.
+    the hit point (:func:`_hidden` checks them). A ray is tested only against the surfaces
+    whose box it can reach (:func:`_reaches`). The arithmetic is that of the NumPy form,
+    operation for operation (no fast-math); the sphere's extent needs arctan2 and hypot,
+    which stay in NumPy.
     """
     n = px.shape[0]
     hidden = np.zeros(n, dtype=np.bool_)
@@ -200,56 +270,73 @@ def _hit_kernel(px, py, pz, dx, dz, eps, table, n_sphere):
     cand_x = np.empty(2 * n * n_sphere)
     n_cand = 0
     for i in range(n):
-        x, y, z, ex, ez = px[i], py[i], pz[i], dx[i], dz[i]
-        y2 = y * y
-        for sweep in range(2):          # planes and cones first, then the spheres
-            for j in range(table.shape[0]):
-                kind = table[j, 0]
-                if (kind == _SPHERE) != (sweep == 1):
-                    continue
-                away = (ex <= 0.0 and x < table[j, 1]) or (ex >= 0.0 and x > table[j, 2])
-                if away or not y2 <= table[j, 3]:
-                    continue
-                if kind == _PLANE:
-                    t = (table[j, 4] - x) / ex
-                    w = z + t * ez
-                    rho2 = y * y + w * w
-                    if (abs(ex) > 1e-14 and t > eps and rho2 >= table[j, 5]
-                            and rho2 <= table[j, 6]):
-                        hidden[i] = True
-                        break
-                    continue
-                if kind == _CONE:
-                    m, c0 = table[j, 4], table[j, 5]
-                    w = c0 + m * x
-                    a = ez * ez - m * m * ex * ex
-                    b = 2.0 * (z * ez - m * ex * w)
-                    c = y * y + z * z - w * w
-                else:
-                    qx = x - table[j, 4]
-                    a = 1.0
-                    b = 2.0 * (qx * ex + z * ez)
-                    c = qx * qx + y * y + z * z - table[j, 5]
-                t1, t2 = _roots(a, b, c)
-                for t in (t1, t2):
-                    if not (math.isfinite(t) and t > eps):
-                        continue
-                    hx = x + t * ex
-                    if kind == _CONE:
-                        if hx >= table[j, 6] and hx <= table[j, 7]:
-                            hidden[i] = True
-                    else:
-                        cand_ray[n_cand] = i
-                        cand_surf[n_cand] = j
-                        cand_z[n_cand] = z + t * ez
-                        cand_x[n_cand] = hx - table[j, 4]
-                        n_cand += 1
-                if hidden[i]:
-                    break
-            if hidden[i]:
-                break
+        hidden[i], n_cand = _trace(px[i], py[i], pz[i], dx[i], dz[i], eps, table, i,
+                                   cand_ray, cand_surf, cand_z, cand_x, n_cand)
     return (hidden, cand_ray[:n_cand], cand_surf[:n_cand], cand_z[:n_cand],
             cand_x[:n_cand])
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _sample_kernel(x, r, nx, nr, ca, sa, sin_grid, cos_grid, eps, table, n_sphere):
+    """Lit state of the azimuth samples of each ring (rows: rings, columns: samples).
+
+    A sample (x, r cos phi_j, r sin phi_j) is lit where it faces the flow,
+    -(n_x ca + n_r sin(phi_j) sa) > 0, and its upstream ray meets no plane or cone; the sphere
+    hits of the lit samples are returned as in :func:`_hit_kernel` (ray number i n_phi + j).
+    """
+    k, n_phi = x.shape[0], sin_grid.shape[0]
+    lit = np.zeros((k, n_phi), dtype=np.bool_)
+    size = 2 * k * n_phi * n_sphere
+    cand_ray = np.empty(size, dtype=np.int64)
+    cand_surf = np.empty(size, dtype=np.int64)
+    cand_z = np.empty(size)
+    cand_x = np.empty(size)
+    n_cand = 0
+    for i in range(k):
+        for j in range(n_phi):
+            if not -(nx[i] * ca[i] + nr[i] * sin_grid[j] * sa[i]) > 0.0:
+                continue
+            blocked, n_cand = _trace(x[i], r[i] * cos_grid[j], r[i] * sin_grid[j], -ca[i],
+                                     -sa[i], eps, table, i * n_phi + j, cand_ray, cand_surf,
+                                     cand_z, cand_x, n_cand)
+            lit[i, j] = not blocked
+    return (lit, cand_ray[:n_cand], cand_surf[:n_cand], cand_z[:n_cand],
+            cand_x[:n_cand])
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _cell_integrals(a, b, lit, grid, cos_grid, sin_2grid, cos3_grid, edge, cos_edge,
+                    sin_2edge, cos3_edge):
+    """Per ring and azimuth cell, the integrals of (a + b sin phi)^2 and of it times sin phi.
+
+    Cell j spans grid[j] .. grid[j + 1]; it is integrated where either end is lit, from the
+    shadow edge on where it rises in the cell, up to the edge where it falls. The edges
+    (and their cos, sin 2 phi, cos^3, computed in NumPy) are listed in row-major order of
+    the cells whose two ends differ. Arithmetic of :func:`_ring_primitives`; 0 elsewhere.
+    """
+    k, n_phi = lit.shape[0], lit.shape[1] - 1
+    d0 = np.zeros((k, n_phi))
+    d1 = np.zeros((k, n_phi))
+    e = 0
+    for i in range(k):
+        ai, bi = a[i], b[i]
+        for j in range(n_phi):
+            lo_lit, hi_lit = lit[i, j], lit[i, j + 1]
+            if not (lo_lit or hi_lit):
+                continue
+            p0, c0, s0, q0 = grid[j], cos_grid[j], sin_2grid[j], cos3_grid[j]
+            p1, c1, s1, q1 = grid[j + 1], cos_grid[j + 1], sin_2grid[j + 1], cos3_grid[j + 1]
+            if lo_lit != hi_lit:
+                if lo_lit:
+                    p1, c1, s1, q1 = edge[e], cos_edge[e], sin_2edge[e], cos3_edge[e]
+                else:
+                    p0, c0, s0, q0 = edge[e], cos_edge[e], sin_2edge[e], cos3_edge[e]
+                e += 1
+            f0a, f1a = _primitives(ai, bi, p0, c0, s0, q0)
+            f0b, f1b = _primitives(ai, bi, p1, c1, s1, q1)
+            d0[i, j] = f0b - f0a
+            d1[i, j] = f1b - f1a
+    return d0, d1
 
 
 def _lit(surfaces, x, r, nx, nr, phi, ca, sa, eps, *, sin_phi=None, cos_phi=None):
@@ -279,13 +366,12 @@ def _hidden(surfaces, px, py, pz, dx, dz, eps):
     hidden, ray, surf, hz, hx = _hit_kernel(px, py, pz, dx, dz, eps, surfaces.table,
                                             surfaces.n_sphere)
     if len(ray):
-        ang = np.arctan2(np.hypot(py[ray], hz), hx)
-        on = (ang >= surfaces.a_lo[surf]) & (ang <= surfaces.a_hi[surf])
-        hidden[ray[on]] = True
+        hidden[_sphere_hits(surfaces, py[ray], ray, surf, hz, hx)] = True
     return hidden
 
 
-def _ring_primitives(a, b, phi, cos_phi, sin_2phi, cos3_phi):
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _primitives(a, b, phi, cos_phi, sin_2phi, cos3_phi):
     """Antiderivatives in phi of (a + b sin phi)^2 and (a + b sin phi)^2 sin phi.
 
     ``cos_phi``, ``sin_2phi`` and ``cos3_phi`` are cos(phi), sin(2 phi) and cos(phi)**3.
@@ -312,9 +398,15 @@ def _ring_integrals(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
     return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]))
 
 
+def _sphere_hits(surfaces, py, ray, surf, hz, hx):
+    """The candidate sphere hits (from the kernels) that lie on the segment: its polar angle
+    about the centre, arctan2(hypot(y, z), x - x_c), within the segment's extent."""
+    ang = np.arctan2(np.hypot(py, hz), hx)
+    return ray[(ang >= surfaces.a_lo[surf]) & (ang <= surfaces.a_hi[surf])]
+
+
 def _ring_batch(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
     """:func:`_ring_integrals` of one batch of rings."""
-    k = len(x)
     a = -nx * ca
     b = -nr * sa
     # Samples include the pitch plane (phi = -90 and +90 deg, with n_phi a multiple of 4),
@@ -323,12 +415,13 @@ def _ring_batch(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
     sin_grid, cos_grid, sin_2grid = np.sin(grid), np.cos(grid), np.sin(2.0 * grid)
     cos3_grid = cos_grid**3
     # The facing test and the rays of every sample (ring i, azimuth j) at once.
-    lit = -(nx[:, None] * ca[:, None] + nr[:, None] * sin_grid[None, :n_phi] * sa[:, None]) > 0.0
-    ri, rj = np.nonzero(lit)
-    if len(ri):
-        hid = _hidden(surfaces, x[ri], r[ri] * cos_grid[rj], r[ri] * sin_grid[rj], -ca[ri],
-                      -sa[ri], eps)
-        lit[ri[hid], rj[hid]] = False
+    lit, ray, surf, hz, hx = _sample_kernel(x, r, nx, nr, ca, sa, sin_grid[:n_phi],
+                                            cos_grid[:n_phi], eps, surfaces.table,
+                                            surfaces.n_sphere)
+    if len(ray):
+        ri, rj = np.divmod(ray, n_phi)
+        hit = _sphere_hits(surfaces, r[ri] * cos_grid[rj], ray, surf, hz, hx)
+        lit.reshape(-1)[hit] = False
     lit = np.concatenate([lit, lit[:, :1]], axis=1)
     lo_lit, hi_lit = lit[:, :-1], lit[:, 1:]
     # Edges of the lit set: bisect every cell whose two ends differ.
@@ -343,28 +436,11 @@ def _ring_batch(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
         lo = np.where(same, mid, lo)
         hi = np.where(same, hi, mid)
     edge = 0.5 * (lo + hi)
-    # Cell ends: phi_j .. phi_j+1, shortened to the edge where the state changes; only the
-    # cells that are lit over some part are integrated.
-    use = lo_lit | hi_lit
-    ui, uj = np.nonzero(use)
-    start, stop = grid[uj], grid[uj + 1]
-    cos_start, cos_stop = cos_grid[uj], cos_grid[uj + 1]
-    sin2_start, sin2_stop = sin_2grid[uj], sin_2grid[uj + 1]
-    cube_start, cube_stop = cos3_grid[uj], cos3_grid[uj + 1]
-    # position of each edge cell among the used cells (both are in row-major order)
-    at = np.searchsorted(ui * n_phi + uj, ii * n_phi + jj)
-    rise, fall = at[~state_lo], at[state_lo]   # lit from the edge on / lit up to the edge
-    for pos, edges, ends in ((rise, edge[~state_lo], (start, cos_start, sin2_start, cube_start)),
-                             (fall, edge[state_lo], (stop, cos_stop, sin2_stop, cube_stop))):
-        c = np.cos(edges)
-        ends[0][pos], ends[1][pos], ends[2][pos], ends[3][pos] = (edges, c, np.sin(2.0 * edges),
-                                                                  c**3)
-    f0a, f1a = _ring_primitives(a[ui], b[ui], start, cos_start, sin2_start, cube_start)
-    f0b, f1b = _ring_primitives(a[ui], b[ui], stop, cos_stop, sin2_stop, cube_stop)
-    d0 = np.zeros((k, n_phi))
-    d1 = np.zeros((k, n_phi))
-    d0[ui, uj] = f0b - f0a
-    d1[ui, uj] = f1b - f1a
+    cos_edge = np.cos(edge)
+    # Cells phi_j .. phi_j+1, shortened to the edge where the state changes; only the cells
+    # that are lit over some part are integrated.
+    d0, d1 = _cell_integrals(a, b, lit, grid, cos_grid, sin_2grid, cos3_grid, edge, cos_edge,
+                             np.sin(2.0 * edge), cos_edge**3)
     return d0.sum(axis=1), d1.sum(axis=1)
 
 
