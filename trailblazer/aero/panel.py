@@ -63,6 +63,7 @@ Lengths: any unit, the same for the mesh vertices, ``moment_center_x``, ``ref_le
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from trailblazer.aero.convergence import max_relative_error, richardson_extrapolate
@@ -83,7 +84,14 @@ from trailblazer.aero.pressure_laws import (
     surface_cp,
     surface_cp_fraction,
 )
-from trailblazer.aero.shadow import SHADOW_RULES, _check_shadow, visible_fraction, wetted_mask
+from trailblazer.aero.shadow import (
+    SHADOW_RULES,
+    _check_shadow,
+    _fractions,
+    _wetted,
+    visible_fraction,
+    wetted_mask,
+)
 from trailblazer.bisection import bisect_switch
 from trailblazer.geometry.raycast import occluded
 from trailblazer.validate import check_finite, check_greater, check_range
@@ -128,13 +136,19 @@ def _check_laws(laws, cp_max):
 
 def _shadow(geometry, alpha, shadowing, shadow, rays=None):
     """sin(delta) (k, m), loaded fraction (k, m) and visible-part centroids (k, m, 3) or None."""
-    s = _sin_delta(geometry, flow_direction(alpha))
+    v_hat = flow_direction(alpha)
+    s = _sin_delta(geometry, v_hat)
+    fraction, centroid = _shadow_of(geometry, v_hat, s, shadowing, shadow, rays)
+    return s, fraction, centroid
+
+
+def _shadow_of(geometry, v_hat, s, shadowing, shadow, rays):
+    """Loaded fraction (k, m) and visible-part centroids (k, m, 3) or None, given sin(delta)
+    ``s`` (k, m) of the flow directions ``v_hat`` (k, 3): :func:`visible_fraction` or
+    :func:`wetted_mask` without computing the facing faces again."""
     if shadow == "fraction":
-        fraction, centroid = visible_fraction(geometry, alpha, shadowing=shadowing, rays=rays)
-    else:
-        fraction = wetted_mask(geometry, alpha, shadowing=shadowing).astype(float)
-        centroid = None
-    return s, fraction.reshape(len(alpha), -1), centroid
+        return _fractions(geometry, v_hat, s > 0.0, shadowing, rays)
+    return _wetted(geometry, v_hat, s > 0.0, shadowing).astype(float), None
 
 
 def _law_loads(geometry, s, fraction, centroid, laws, kinds=None):
@@ -173,12 +187,7 @@ def _loads(geometry, alpha, cp_max, shadowing, shadow, rays=None, laws=None):
     v_hat = flow_direction(alpha)
     s = _sin_delta(geometry, v_hat)
     peak = np.where(geometry.law == "impact", 2.0, cp_max)
-    if shadow == "fraction":
-        fraction, centroid = visible_fraction(geometry, alpha, shadowing=shadowing, rays=rays)
-    else:
-        fraction = wetted_mask(geometry, alpha, shadowing=shadowing).astype(float)
-        centroid = None
-    fraction = fraction.reshape(len(alpha), -1)
+    fraction, centroid = _shadow_of(geometry, v_hat, s, shadowing, shadow, rays)
     cp = np.where(s > 0.0, peak * s * s, 0.0) * fraction
     return cp, fraction, centroid
 
@@ -238,10 +247,22 @@ def _integrate(geometry, cp, centroid, moment_center_x, ref_area, ref_length, ma
         my = (arm_z * fx - arm_x * fz) / ref_length
         cm = cp @ my
     else:
-        arm_x = centroid[..., 0] - moment_center_x
-        arm_z = centroid[..., 2]
-        cm = np.einsum("km,km->k", cp, (arm_z * fx - arm_x * fz) / ref_length)
+        cm = np.einsum("km,km->k", cp, _moment_arms(centroid, fx, fz, float(moment_center_x),
+                                                      float(ref_length)))
     return {"CN": cp @ fz, "CA": cp @ fx, "Cm": cm}
+
+
+@numba.njit(cache=True, nogil=True)
+def _moment_arms(centroid, fx, fz, xm, ref_length):
+    """Pitching moment per unit Cp of each face at each angle, (k, m): the NumPy form
+    ``(arm_z * fx - arm_x * fz) / ref_length`` with arm = load point - (xm, 0, 0), in one
+    pass (the same operations in the same order)."""
+    k, m = centroid.shape[0], centroid.shape[1]
+    out = np.empty((k, m))
+    for i in range(k):
+        for j in range(m):
+            out[i, j] = (centroid[i, j, 2] * fx[j] - (centroid[i, j, 0] - xm) * fz[j]) / ref_length
+    return out
 
 def _result(geometry, alpha, scalar, cp, fraction, centroid, moment_center_x, ref_area,
             ref_length):

@@ -56,16 +56,21 @@ def wetted_mask(mesh, alpha_deg, *, shadowing=True):
     geometry = _geometry(mesh)
     alpha, scalar = _check_alpha(alpha_deg)
     v_hat = flow_direction(alpha)
-    facing = _sin_delta(geometry, v_hat) > 0.0
+    facing = _wetted(geometry, v_hat, _sin_delta(geometry, v_hat) > 0.0, shadowing)
+    return facing[0] if scalar else facing
+
+
+def _wetted(geometry, v_hat, facing, shadowing):
+    """:func:`wetted_mask` (k, m) from the flow directions and the facing faces (changed)."""
     if shadowing:
-        for k in range(len(alpha)):
+        for k in range(len(v_hat)):
             idx = np.nonzero(facing[k] & ~geometry.exposed)[0]
             if len(idx) == 0:
                 continue
             hidden = occluded(geometry.centroid[idx], -v_hat[k], geometry.vertices,
                               geometry.faces, self_faces=idx)
             facing[k, idx[hidden]] = False
-    return facing[0] if scalar else facing
+    return facing
 
 def _edge_cuts(rays, o, p, q, o_seen):
     """Fractions t1, t2 along o->p and o->q where the visibility first differs from o's."""
@@ -197,12 +202,19 @@ def visible_fraction(mesh, alpha_deg, *, shadowing=True, rays=None):
     geometry = _geometry(mesh)
     alpha, scalar = _check_alpha(alpha_deg)
     v_hat = flow_direction(alpha)
-    facing = _sin_delta(geometry, v_hat) > 0.0
+    fraction, centroid = _fractions(geometry, v_hat, _sin_delta(geometry, v_hat) > 0.0,
+                                    shadowing, rays)
+    return (fraction[0], centroid[0]) if scalar else (fraction, centroid)
+
+
+def _fractions(geometry, v_hat, facing, shadowing, rays=None):
+    """:func:`visible_fraction` (k, m) and (k, m, 3) from the flow directions and the facing
+    faces."""
     fraction = np.zeros(facing.shape)
-    centroid = np.broadcast_to(geometry.centroid, (len(alpha),) + geometry.centroid.shape).copy()
-    for k in range(len(alpha)):
+    centroid = np.broadcast_to(geometry.centroid, (len(v_hat),) + geometry.centroid.shape).copy()
+    for k in range(len(v_hat)):
         if shadowing:
             fraction[k], centroid[k] = _fraction_one(geometry, v_hat[k], facing[k], rays)
         else:
             fraction[k] = facing[k]
-    return (fraction[0], centroid[0]) if scalar else (fraction, centroid)
+    return fraction, centroid
