@@ -283,8 +283,11 @@ def _sample_kernel(x, r, nx, nr, ca, sa, sin_grid, cos_grid, eps, table, n_spher
     A sample (x, r cos phi_j, r sin phi_j) is lit where it faces the flow,
     -(n_x ca + n_r sin(phi_j) sa) > 0, and its upstream ray meets no plane or cone; the sphere
     hits of the lit samples are returned as in :func:`_hit_kernel` (ray number i n_phi + j).
+    The tests are those of :func:`_trace`; the terms that do not depend on the azimuth
+    (ring position x and ray direction) are computed once per ring, the same operations on
+    the same operands.
     """
-    k, n_phi = x.shape[0], sin_grid.shape[0]
+    k, n_phi, n_surf = x.shape[0], sin_grid.shape[0], table.shape[0]
     lit = np.zeros((k, n_phi), dtype=np.bool_)
     size = 2 * k * n_phi * n_sphere
     cand_ray = np.empty(size, dtype=np.int64)
@@ -292,14 +295,71 @@ def _sample_kernel(x, r, nx, nr, ca, sa, sin_grid, cos_grid, eps, table, n_spher
     cand_z = np.empty(size)
     cand_x = np.empty(size)
     n_cand = 0
+    reach = np.empty(n_surf, dtype=np.bool_)
+    # plane: t of the crossing; cone: w, a, m ex w, w^2; sphere: qx, qx ex, qx^2
+    inv = np.empty((n_surf, 4))
     for i in range(k):
-        for j in range(n_phi):
-            if not -(nx[i] * ca[i] + nr[i] * sin_grid[j] * sa[i]) > 0.0:
+        xi, ex, ez = x[i], -ca[i], -sa[i]
+        for j in range(n_surf):
+            kind = table[j, 0]
+            reach[j] = not ((ex <= 0.0 and xi < table[j, 1]) or (ex >= 0.0 and xi > table[j, 2]))
+            if kind == _PLANE:
+                t = (table[j, 4] - xi) / ex
+                inv[j, 0] = t
+                reach[j] = reach[j] and abs(ex) > 1e-14 and t > eps
+            elif kind == _CONE:
+                m = table[j, 4]
+                w = table[j, 5] + m * xi
+                inv[j, 0] = w
+                inv[j, 1] = ez * ez - m * m * ex * ex
+                inv[j, 2] = m * ex * w
+                inv[j, 3] = w * w
+            else:
+                qx = xi - table[j, 4]
+                inv[j, 0] = qx
+                inv[j, 1] = qx * ex
+                inv[j, 2] = qx * qx
+        for jj in range(n_phi):
+            if not -(nx[i] * ca[i] + nr[i] * sin_grid[jj] * sa[i]) > 0.0:
                 continue
-            blocked, n_cand = _trace(x[i], r[i] * cos_grid[j], r[i] * sin_grid[j], -ca[i],
-                                     -sa[i], eps, table, i * n_phi + j, cand_ray, cand_surf,
-                                     cand_z, cand_x, n_cand)
-            lit[i, j] = not blocked
+            y, z = r[i] * cos_grid[jj], r[i] * sin_grid[jj]
+            y2 = y * y
+            blocked = False
+            for j in range(n_surf):
+                kind = table[j, 0]
+                if kind == _SPHERE or not (reach[j] and y2 <= table[j, 3]):
+                    continue
+                if kind == _PLANE:
+                    w = z + inv[j, 0] * ez
+                    rho2 = y * y + w * w
+                    if rho2 >= table[j, 5] and rho2 <= table[j, 6]:
+                        blocked = True
+                        break
+                    continue
+                b = 2.0 * (z * ez - inv[j, 2])
+                c = y * y + z * z - inv[j, 3]
+                for t in _roots(inv[j, 1], b, c):
+                    if math.isfinite(t) and t > eps:
+                        hx = xi + t * ex
+                        if hx >= table[j, 6] and hx <= table[j, 7]:
+                            blocked = True
+                if blocked:
+                    break
+            if blocked:
+                continue
+            lit[i, jj] = True
+            for j in range(n_surf):
+                if table[j, 0] != _SPHERE or not (reach[j] and y2 <= table[j, 3]):
+                    continue
+                b = 2.0 * (inv[j, 1] + z * ez)
+                c = inv[j, 2] + y * y + z * z - table[j, 5]
+                for t in _roots(1.0, b, c):
+                    if math.isfinite(t) and t > eps:
+                        cand_ray[n_cand] = i * n_phi + jj
+                        cand_surf[n_cand] = j
+                        cand_z[n_cand] = z + t * ez
+                        cand_x[n_cand] = (xi + t * ex) - table[j, 4]
+                        n_cand += 1
     return (lit, cand_ray[:n_cand], cand_surf[:n_cand], cand_z[:n_cand],
             cand_x[:n_cand])
 
