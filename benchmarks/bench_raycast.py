@@ -32,9 +32,12 @@ CASES = [(m, c) for m in ("model1", "model2") for c in ("nozzle", "nozzle_antenn
 _CHUNK_PAIRS = 2_000_000
 
 
-def _numpy_grid(uv_tri, n_faces_hint):
-    """The grid as built before the Numba loops: the same cells, by a stable argsort."""
-    lo, hi = uv_tri.min(axis=1), uv_tri.max(axis=1)
+def _numpy_grid(lo, hi):
+    """The grid as built before the Numba loops: the same cells, by a stable argsort.
+
+    ``lo``, ``hi``: the projected triangles' bounding boxes (:func:`raycast._triangles`).
+    """
+    n_faces_hint = len(lo)
     origin = lo.min(axis=0)
     span = np.maximum(hi.max(axis=0) - origin, 1e-300)
     size = np.sqrt(span[0] * span[1] / max(n_faces_hint, 1))
@@ -62,7 +65,8 @@ def _numpy_grid(uv_tri, n_faces_hint):
 
 
 class NumpyRays(raycast.ParallelRays):
-    """ParallelRays with the grid and the queries of the vectorised NumPy form."""
+    """ParallelRays with the grid and the queries of the vectorised NumPy form (the triangle
+    table and boxes come from the compiled ``raycast._triangles`` in both forms)."""
 
     def __init__(self, direction, vertices, faces):
         grid = raycast._grid
