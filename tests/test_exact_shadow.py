@@ -149,3 +149,43 @@ def test_reference_remembers_each_angle_bitwise():
         np.testing.assert_array_equal(again[key], fresh[key])
         np.testing.assert_array_equal(first[key], fresh[key][[2, 0]])
     assert ref(172.5)["Cm"].shape == (1,)
+
+
+def test_compiled_quadratic_roots_by_hand():
+    # The compiled root solver of the ray hits against the roots worked by hand: distinct,
+    # double, none, linear (a below 1e-14), and a small root that the textbook formula
+    # would lose to cancellation (t^2 + 1e8 t + 1: roots -1e-8 (1 + 1e-16 ...) and -1e8).
+    from trailblazer.aero.exact_shadow import _roots
+
+    assert sorted(_roots(1.0, -3.0, 2.0)) == [1.0, 2.0]
+    assert sorted(_roots(2.0, 0.0, -8.0)) == [-2.0, 2.0]
+    assert _roots(1.0, -2.0, 1.0) == (1.0, 1.0)
+    assert all(math.isnan(t) for t in _roots(1.0, 2.0, 5.0))
+    t1, t2 = _roots(1e-20, 2.0, -4.0)
+    assert t1 == 2.0 and math.isnan(t2)
+    small = [t for t in _roots(1.0, 1e8, 1.0) if abs(t) < 1.0]
+    assert small[0] == pytest.approx(-1e-8, rel=1e-15)
+
+
+def test_ray_hits_of_a_hemisphere_and_disc_by_hand():
+    # Outline: the quarter arc about (1, 0) of radius 1 from the nose (0, 0) to (1, 1), then
+    # the flat disc x = 1 back to the axis: a hemisphere, flat face aft. Rays decided by hand.
+    from trailblazer.aero.exact_shadow import _hidden, _Outline, _Surface
+
+    segments = [Segment("arc", (0.0, 0.0), (1.0, 1.0), "modified", "nose", center=(1.0, 0.0)),
+                Segment("line", (1.0, 1.0), (1.0, 0.0), "modified", "base")]
+    outline = _Outline([_Surface(s) for s in segments], 1e-9)
+    rays = [  # origin (x, y, z), direction (dx, dz), hidden
+        ((3.0, 0.5, 0.0), (-1.0, 0.0), True),    # meets the disc at radius 0.5
+        ((3.0, 0.5, 0.0), (1.0, 0.0), False),    # leaves the body behind
+        ((3.0, 1.2, 0.0), (-1.0, 0.0), False),   # passes outside the disc's rim
+        ((-1.0, 0.3, 0.4), (1.0, 0.0), True),    # meets the cap at x = 1 - sqrt(0.75)
+        ((-1.0, 0.3, 0.4), (-1.0, 0.0), False),  # away from the nose
+        ((0.5, 0.0, -2.0), (0.0, 1.0), True),    # crosses the cap at x = 0.5
+        ((1.5, 0.0, -2.0), (0.0, 1.0), False),   # meets the full sphere aft of the cap only
+        ((1.0 + 1e-3, 0.2, 0.0), (-0.6, 0.8), True),  # just aft of the disc, into it
+    ]
+    p = np.array([r[0] for r in rays])
+    d = np.array([r[1] for r in rays])
+    got = _hidden(outline, p[:, 0], p[:, 1], p[:, 2], d[:, 0], d[:, 1], 1e-9)
+    np.testing.assert_array_equal(got, [r[2] for r in rays])
