@@ -617,3 +617,28 @@ def test_coefficients_by_law_equals_separate_calls():
         alone = coefficients(geometry, LAW_ALPHA, None, *args, laws=law)
         for key in ("CN", "CA", "Cm"):
             assert np.array_equal(together[law.name][key], alone[key]), (law.name, key)
+
+
+def test_ray_cache_reuses_grids_without_changing_a_result():
+    # Both shadow rules and both onsets through one RayCache: the grid of each direction is
+    # built once (the second rule finds all of its directions), and every number is bitwise
+    # the one of the uncached calls.
+    from trailblazer.aero.shadow import RayCache
+
+    g = face_geometry(configuration_mesh("model1", "nozzle_antenna", 24, 12))
+    cache = RayCache(size=len(ALPHA))
+    for rule in ("fraction", "centroid"):
+        cached = coefficients(g, ALPHA, CP_MAX, 0.3, 2.0, 1.6, shadow=rule, rays=cache)
+        plain = coefficients(g, ALPHA, CP_MAX, 0.3, 2.0, 1.6, shadow=rule)
+        for key in ("CN", "CA", "Cm", "wetted_fraction"):
+            np.testing.assert_array_equal(cached[key], plain[key])
+    assert 0 < len(cache._grids) <= len(ALPHA)
+    d = np.array([-1.0, 0.0, 0.0])
+    assert cache(d, g.vertices, g.faces) is cache(d.copy(), g.vertices, g.faces)
+    assert cache(d, g.vertices, g.faces) is not cache(d, g.vertices.copy(), g.faces)
+    onset = RayCache()
+    for rule in ("fraction", "centroid"):
+        assert onset_alpha_deg(g, "antenna", shadow=rule, rays=onset) == onset_alpha_deg(
+            g, "antenna", shadow=rule)
+    with pytest.raises(ValueError, match="size"):
+        RayCache(size=0)

@@ -86,6 +86,7 @@ from trailblazer.aero.pressure_laws import (
 )
 from trailblazer.aero.shadow import (
     SHADOW_RULES,
+    RayCache,
     _check_shadow,
     _fractions,
     _wetted,
@@ -93,7 +94,7 @@ from trailblazer.aero.shadow import (
     wetted_mask,
 )
 from trailblazer.bisection import bisect_switch
-from trailblazer.geometry.raycast import occluded
+from trailblazer.geometry.raycast import ParallelRays
 from trailblazer.validate import check_finite, check_greater, check_range
 
 __all__ = [
@@ -104,6 +105,7 @@ __all__ = [
     "exposed_faces",
     "flow_direction",
     "SHADOW_RULES",
+    "RayCache",
     "wetted_mask",
     "visible_fraction",
     "pressure_coefficients",
@@ -148,7 +150,7 @@ def _shadow_of(geometry, v_hat, s, shadowing, shadow, rays):
     :func:`wetted_mask` without computing the facing faces again."""
     if shadow == "fraction":
         return _fractions(geometry, v_hat, s > 0.0, shadowing, rays)
-    return _wetted(geometry, v_hat, s > 0.0, shadowing).astype(float), None
+    return _wetted(geometry, v_hat, s > 0.0, shadowing, rays).astype(float), None
 
 
 def _law_loads(geometry, s, fraction, centroid, laws, kinds=None):
@@ -322,7 +324,8 @@ def coefficients(mesh, alpha_deg, cp_max, moment_center_x, ref_area, ref_length,
         (:func:`visible_fraction`, second order); ``"centroid"`` loads a face wholly or not
         at all by its centroid's ray (:func:`wetted_mask`, first order near shadow edges).
     rays : callable, optional
-        Ray caster factory for the ``"fraction"`` rule (see :func:`visible_fraction`).
+        Ray caster factory of both rules (see :func:`visible_fraction` and
+        :func:`wetted_mask`; :class:`trailblazer.aero.shadow.RayCache` reuses grids).
     laws : trailblazer.aero.pressure_laws.LawSet, optional
         Pressure law per surface kind (module docstring); None (default) keeps the note's
         law on the mesh's ``law`` labels, unchanged.
@@ -387,7 +390,7 @@ def coefficients_by_law(mesh, alpha_deg, laws, moment_center_x, ref_area, ref_le
     return out
 
 
-def _component_wetted(geometry, mask_faces, alpha_deg, shadowing, shadow):
+def _component_wetted(geometry, mask_faces, alpha_deg, shadowing, shadow, rays=None):
     """True if any face of the component faces the flow and (optionally) is reached.
 
     Centroid rule: some facing face's centroid is reached. Fraction rule: some vertex of a
@@ -404,11 +407,11 @@ def _component_wetted(geometry, mask_faces, alpha_deg, shadowing, shadow):
         points, self_faces = geometry.centroid[idx], idx
     else:
         points, self_faces = geometry.vertices[np.unique(geometry.faces[idx])], None
-    hidden = occluded(points, -v_hat, geometry.vertices, geometry.faces, self_faces=self_faces)
-    return bool(np.any(~hidden))
+    caster = (rays or ParallelRays)(-v_hat, geometry.vertices, geometry.faces)
+    return bool(np.any(~caster.occluded(points, self_faces=self_faces)))
 
 def onset_alpha_deg(mesh, component="antenna", *, alpha_min_deg=0.0, alpha_max_deg=90.0,
-                    step_deg=0.5, tol_deg=1e-3, shadowing=True, shadow="fraction"):
+                    step_deg=0.5, tol_deg=1e-3, shadowing=True, shadow="fraction", rays=None):
     """Smallest angle of attack at which any face of a component carries Newtonian load.
 
     The component is loaded when a face of it faces the flow and some of it is reached by
@@ -436,6 +439,10 @@ def onset_alpha_deg(mesh, component="antenna", *, alpha_min_deg=0.0, alpha_max_d
         the flow).
     shadow : {"fraction", "centroid"}
         Which points of a face must be reached (see above).
+    rays : callable, optional
+        Ray caster factory (see :func:`wetted_mask`); a
+        :class:`trailblazer.aero.shadow.RayCache` shared by the onsets of both rules on one
+        mesh builds the grid of each scanned angle once.
 
     Returns
     -------
@@ -461,7 +468,7 @@ def onset_alpha_deg(mesh, component="antenna", *, alpha_min_deg=0.0, alpha_max_d
     mask = geometry.component == component
 
     def loaded(alpha):
-        return _component_wetted(geometry, mask, alpha, shadowing, shadow)
+        return _component_wetted(geometry, mask, alpha, shadowing, shadow, rays)
 
     if loaded(lo):
         return float(lo)

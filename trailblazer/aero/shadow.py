@@ -10,12 +10,14 @@ surface, kept for comparison. Rays are cast by :mod:`trailblazer.geometry.raycas
 
 from __future__ import annotations
 
+from collections import OrderedDict
+
 import numpy as np
 
 from trailblazer.aero.faces import _check_alpha, _geometry, _sin_delta, flow_direction
-from trailblazer.geometry.raycast import ParallelRays, occluded
+from trailblazer.geometry.raycast import ParallelRays
 
-__all__ = ["SHADOW_RULES", "wetted_mask", "visible_fraction"]
+__all__ = ["SHADOW_RULES", "wetted_mask", "visible_fraction", "RayCache"]
 
 #: Shadow rules: ``"fraction"`` loads the visible part of each face (second order),
 #: ``"centroid"`` loads a face wholly or not at all by its centroid's ray (first order).
@@ -33,7 +35,7 @@ def _check_shadow(shadow):
         raise ValueError(f"shadow must be one of {SHADOW_RULES}, got {shadow!r}")
     return shadow
 
-def wetted_mask(mesh, alpha_deg, *, shadowing=True):
+def wetted_mask(mesh, alpha_deg, *, shadowing=True, rays=None):
     """Faces that face the flow and whose centroid the free stream reaches (centroid rule).
 
     This is the all-or-nothing test of the ``"centroid"`` shadow rule; the default
@@ -47,6 +49,10 @@ def wetted_mask(mesh, alpha_deg, *, shadowing=True):
         Angle(s) of attack, deg, in [0, 180].
     shadowing : bool
         If True, faces whose centroid is hidden from the free stream carry no pressure.
+    rays : callable, optional
+        Ray caster factory ``rays(direction, vertices, faces)`` returning an object with
+        ``occluded(points, *, self_faces=None)``; default
+        :class:`trailblazer.raycast.ParallelRays` (:class:`RayCache` reuses its grids).
 
     Returns
     -------
@@ -56,21 +62,59 @@ def wetted_mask(mesh, alpha_deg, *, shadowing=True):
     geometry = _geometry(mesh)
     alpha, scalar = _check_alpha(alpha_deg)
     v_hat = flow_direction(alpha)
-    facing = _wetted(geometry, v_hat, _sin_delta(geometry, v_hat) > 0.0, shadowing)
+    facing = _wetted(geometry, v_hat, _sin_delta(geometry, v_hat) > 0.0, shadowing, rays)
     return facing[0] if scalar else facing
 
 
-def _wetted(geometry, v_hat, facing, shadowing):
+def _wetted(geometry, v_hat, facing, shadowing, rays=None):
     """:func:`wetted_mask` (k, m) from the flow directions and the facing faces (changed)."""
     if shadowing:
         for k in range(len(v_hat)):
             idx = np.nonzero(facing[k] & ~geometry.exposed)[0]
             if len(idx) == 0:
                 continue
-            hidden = occluded(geometry.centroid[idx], -v_hat[k], geometry.vertices,
-                              geometry.faces, self_faces=idx)
+            caster = (rays or ParallelRays)(-v_hat[k], geometry.vertices, geometry.faces)
+            hidden = caster.occluded(geometry.centroid[idx], self_faces=idx)
             facing[k, idx[hidden]] = False
     return facing
+
+
+class RayCache:
+    """Ray caster factory that keeps the grids it built, for the ``rays`` argument.
+
+    ``RayCache()(direction, vertices, faces)`` returns the
+    :class:`trailblazer.geometry.raycast.ParallelRays` of that flow direction and mesh,
+    built on the first request and reused for the same direction (bitwise) and the same
+    vertex and face arrays (the same objects). Two sweeps over the same angles of one mesh,
+    such as the two shadow rules or the onset scans of both rules, then build each grid
+    once. A reused grid is the one a new ParallelRays would build, so no result changes.
+
+    Parameters
+    ----------
+    size : int
+        Most grids kept (the least recently used goes first), >= 1. A grid of a mesh of m
+        faces holds about 100 m bytes.
+    """
+
+    def __init__(self, size=64):
+        if int(size) != size or size < 1:
+            raise ValueError(f"size must be an integer >= 1, got {size!r}")
+        self.size = int(size)
+        self._grids: OrderedDict = OrderedDict()
+
+    def __call__(self, direction, vertices, faces):
+        """The ParallelRays of ``direction`` over the mesh (vertices, faces)."""
+        d = np.asarray(direction, dtype=float)
+        key = (d.tobytes(), d.shape, id(vertices), id(faces))
+        entry = self._grids.get(key)
+        if entry is not None and entry[1] is vertices and entry[2] is faces:
+            self._grids.move_to_end(key)
+            return entry[0]
+        rays = ParallelRays(direction, vertices, faces)
+        self._grids[key] = (rays, vertices, faces)
+        while len(self._grids) > self.size:
+            self._grids.popitem(last=False)
+        return rays
 
 def _edge_cuts(rays, o, p, q, o_seen):
     """Fractions t1, t2 along o->p and o->q where the visibility first differs from o's."""
