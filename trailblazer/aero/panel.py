@@ -190,8 +190,19 @@ def _loads(geometry, alpha, cp_max, shadowing, shadow, rays=None, laws=None):
     s = _sin_delta(geometry, v_hat)
     peak = np.where(geometry.law == "impact", 2.0, cp_max)
     fraction, centroid = _shadow_of(geometry, v_hat, s, shadowing, shadow, rays)
-    cp = np.where(s > 0.0, peak * s * s, 0.0) * fraction
-    return cp, fraction, centroid
+    return _newtonian_cp(s, peak, fraction), fraction, centroid
+
+
+@numba.njit(cache=True, nogil=True)
+def _newtonian_cp(s, peak, fraction):
+    """Cp (k, m): ``np.where(s > 0, peak * s * s, 0) * fraction`` in one pass (the same
+    operations in the same order)."""
+    cp = np.empty(s.shape)
+    for i in range(s.shape[0]):
+        for j in range(s.shape[1]):
+            v = s[i, j]
+            cp[i, j] = (peak[j] * v * v if v > 0.0 else 0.0) * fraction[i, j]
+    return cp
 
 
 def pressure_coefficients(mesh, alpha_deg, cp_max, *, shadowing=True, shadow="fraction",

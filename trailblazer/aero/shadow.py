@@ -131,8 +131,11 @@ def _edge_cuts(rays, o, p, q, o_seen):
     t = 0.5 * (lo + hi)
     return t[:len(o)], t[len(o):]
 
-def _fraction_one(geometry, v_hat, facing, rays_type=None):
+def _fraction_one(geometry, v_hat, facing, fraction, centroid, rays_type=None):
     """Visible fraction and visible-part centroid of each face at one flow direction.
+
+    Written into ``fraction`` (m,) and ``centroid`` (m, 3), which hold ``facing`` and the
+    face centroids on entry: only the faces that need ray casting are changed.
 
     Faces that face the flow and are not exposed are tested at their three vertices and
     their centroid. All four agreeing: wholly visible or hidden. One vertex odd: the shadow
@@ -142,11 +145,9 @@ def _fraction_one(geometry, v_hat, facing, rays_type=None):
     edge twice, a thin lit or shadowed band) splits the triangle into four and repeats, at
     most ``_MAX_SPLITS`` times; then the centroid decides.
     """
-    frac = facing.astype(float)
-    centroid = geometry.centroid.copy()
     idx = np.nonzero(facing & ~geometry.exposed)[0]
     if len(idx) == 0:
-        return frac, centroid
+        return
     rays = (rays_type or ParallelRays)(-v_hat, geometry.vertices, geometry.faces)
     faces = geometry.faces[idx]
     used, inverse = np.unique(faces, return_inverse=True)
@@ -207,10 +208,9 @@ def _fraction_one(geometry, v_hat, facing, rays_type=None):
         tri = children.reshape(-1, 3, 3)
         owner = np.repeat(owner[split], 4)
         weight = np.repeat(weight[split] / 4.0, 4)
-    frac[idx] = area_sum
+    fraction[idx] = area_sum
     lit = area_sum > 0.0
     centroid[idx[lit]] = moment_sum[lit] / area_sum[lit][:, None]
-    return frac, centroid
 
 def visible_fraction(mesh, alpha_deg, *, shadowing=True, rays=None):
     """Area fraction of each face that faces the flow and is reached by the free stream.
@@ -254,11 +254,9 @@ def visible_fraction(mesh, alpha_deg, *, shadowing=True, rays=None):
 def _fractions(geometry, v_hat, facing, shadowing, rays=None):
     """:func:`visible_fraction` (k, m) and (k, m, 3) from the flow directions and the facing
     faces."""
-    fraction = np.zeros(facing.shape)
+    fraction = facing.astype(float)
     centroid = np.broadcast_to(geometry.centroid, (len(v_hat),) + geometry.centroid.shape).copy()
-    for k in range(len(v_hat)):
-        if shadowing:
-            fraction[k], centroid[k] = _fraction_one(geometry, v_hat[k], facing[k], rays)
-        else:
-            fraction[k] = facing[k]
+    if shadowing:
+        for k in range(len(v_hat)):
+            _fraction_one(geometry, v_hat[k], facing[k], fraction[k], centroid[k], rays)
     return fraction, centroid
