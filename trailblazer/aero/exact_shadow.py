@@ -399,20 +399,36 @@ def _cell_integrals(a, b, lit, grid, cos_grid, sin_2grid, cos3_grid, edge, cos_e
     return d0, d1
 
 
-def _lit(surfaces, x, r, nx, nr, phi, ca, sa, eps, *, sin_phi=None, cos_phi=None):
-    """Facing the flow (cos alpha, 0, sin alpha) and not hidden, at (x, r cos phi, r sin phi).
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _point_kernel(x, r, nx, nr, ca, sa, sin_phi, cos_phi, eps, table, n_sphere):
+    """Lit state of the points (x, r cos phi, r sin phi), one flow (ca, 0, sa) each: facing,
+    -(n_x ca + n_r sin(phi) sa) > 0, and no plane or cone on the upstream ray; the sphere hits
+    of the facing points as in :func:`_hit_kernel`."""
+    n = x.shape[0]
+    lit = np.zeros(n, dtype=np.bool_)
+    cand_ray = np.empty(2 * n * n_sphere, dtype=np.int64)
+    cand_surf = np.empty(2 * n * n_sphere, dtype=np.int64)
+    cand_z = np.empty(2 * n * n_sphere)
+    cand_x = np.empty(2 * n * n_sphere)
+    n_cand = 0
+    for i in range(n):
+        s = sin_phi[i]
+        if not -(nx[i] * ca[i] + nr[i] * s * sa[i]) > 0.0:
+            continue
+        blocked, n_cand = _trace(x[i], r[i] * cos_phi[i], r[i] * s, -ca[i], -sa[i], eps, table,
+                                 i, cand_ray, cand_surf, cand_z, cand_x, n_cand)
+        lit[i] = not blocked
+    return (lit, cand_ray[:n_cand], cand_surf[:n_cand], cand_z[:n_cand],
+            cand_x[:n_cand])
 
-    ``sin_phi`` and ``cos_phi`` may be given precomputed (the same values np.sin and np.cos
-    return elementwise).
-    """
-    s = np.sin(phi) if sin_phi is None else sin_phi
-    lit = -(nx * ca + nr * s * sa) > 0.0
-    idx = np.nonzero(lit)[0]
-    if len(idx):
-        c = np.cos(phi[idx]) if cos_phi is None else cos_phi[idx]
-        px, py, pz = x[idx], r[idx] * c, r[idx] * s[idx]
-        dx, dz = -ca[idx], -sa[idx]
-        lit[idx[_hidden(surfaces, px, py, pz, dx, dz, eps)]] = False
+
+def _lit(surfaces, x, r, nx, nr, phi, ca, sa, eps):
+    """Facing the flow (cos alpha, 0, sin alpha) and not hidden, at (x, r cos phi, r sin phi)."""
+    cos_phi = np.cos(phi)
+    lit, ray, surf, hz, hx = _point_kernel(x, r, nx, nr, ca, sa, np.sin(phi), cos_phi, eps,
+                                           surfaces.table, surfaces.n_sphere)
+    if len(ray):
+        lit[_sphere_hits(surfaces, r[ray] * cos_phi[ray], ray, surf, hz, hx)] = False
     return lit
 
 
@@ -489,9 +505,11 @@ def _ring_batch(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
     lo = grid[jj].copy()
     hi = grid[jj + 1].copy()
     state_lo = lo_lit[ii, jj]
+    edge_rings = x[ii], r[ii], nx[ii], nr[ii]
+    edge_flow = ca[ii], sa[ii]
     for _ in range(_BISECTIONS):
         mid = 0.5 * (lo + hi)
-        now = _lit(surfaces, x[ii], r[ii], nx[ii], nr[ii], mid, ca[ii], sa[ii], eps)
+        now = _lit(surfaces, *edge_rings, mid, *edge_flow, eps)
         same = now == state_lo
         lo = np.where(same, mid, lo)
         hi = np.where(same, hi, mid)
