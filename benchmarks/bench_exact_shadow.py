@@ -87,7 +87,8 @@ def numpy_hidden(surfaces, px, py, pz, dx, dz, eps):
 
 def compare_decisions(n_phi=128, n_cells=8):
     """(rays cast, rays hidden, rays decided differently) over the six configurations, by
-    :func:`exact_shadow._hidden` and by the ring-sample kernel (with the facing test)."""
+    :func:`exact_shadow._hidden`, by the ring-sample kernel and by the bisection's point
+    kernel (these two with the facing test)."""
     n_rays = n_hidden = n_differ = 0
     grid = 2.0 * np.pi * np.arange(n_phi) / n_phi - 0.5 * np.pi
     alpha = np.radians(np.arange(0.0, 180.1, 7.5))
@@ -123,12 +124,16 @@ def compare_decisions(n_phi=128, n_cells=8):
                 facing = -(nx[:, None] * ca[:, None]
                            + nr[:, None] * np.sin(grid)[None, :] * sa[:, None]) > 0.0
                 n_differ += int(np.sum(lit.ravel() != (facing.ravel() & ~old)))
+                # the bisection's point kernel: the same points one by one
+                point = exact_shadow._lit(outline, *(v.repeat(n_phi) for v in (x, r, nx, nr)),
+                                          grid[j], -dx, -dz, eps)
+                n_differ += int(np.sum(point != (facing.ravel() & ~old)))
     return n_rays, n_hidden, n_differ
 
 
 def main():
     n_rays, n_hidden, n_differ = compare_decisions()
-    print(f"rays cast: {n_rays} ({n_hidden} hidden), each through both compiled kernels; "
+    print(f"rays cast: {n_rays} ({n_hidden} hidden), each through the three compiled kernels; "
           f"decided differently from the NumPy form: {n_differ} (goal 0)")
     air = conditions.medium("air")
     law = PressureLaw.note(air.mach, air.gamma)
