@@ -18,7 +18,7 @@ counts the rays decided differently (the goal is none). Before the loops (main a
 import numpy as np
 from timing import best_of
 
-from trailblazer.aero import exact_shadow
+from trailblazer.aero import exact_rays, exact_shadow
 from trailblazer.aero.newtonian import PressureLaw
 from trailblazer.note import bodies, conditions
 
@@ -73,7 +73,7 @@ def numpy_hidden(surfaces, px, py, pz, dx, dz, eps):
     """The upstream rays that meet a surface, as decided before the Numba loops."""
     hidden = np.zeros(len(px), dtype=bool)
     py2 = py * py
-    margin = exact_shadow._REACH_MARGIN * eps
+    margin = exact_rays._REACH_MARGIN * eps
     for surf in surfaces:
         x_lo, x_hi = surf.box_x
         away = ((dx <= 0.0) & (px < x_lo - margin)) | ((dx >= 0.0) & (px > x_hi + margin))
@@ -87,7 +87,7 @@ def numpy_hidden(surfaces, px, py, pz, dx, dz, eps):
 
 def compare_decisions(n_phi=128, n_cells=8):
     """(rays cast, rays hidden, rays decided differently) over the six configurations, by
-    :func:`exact_shadow._hidden`, by the ring-sample kernel and by the bisection's point
+    :func:`exact_rays._hidden`, by the ring-sample kernel and by the bisection's point
     kernel (these two with the facing test)."""
     n_rays = n_hidden = n_differ = 0
     grid = 2.0 * np.pi * np.arange(n_phi) / n_phi - 0.5 * np.pi
@@ -97,7 +97,7 @@ def compare_decisions(n_phi=128, n_cells=8):
             segments = list(bodies.configuration(m, c).segments())
             corners = np.array([s.start for s in segments] + [s.end for s in segments])
             eps = 1e-9 * float(np.ptp(corners, axis=0).max())
-            outline = exact_shadow._Outline([exact_shadow._Surface(s) for s in segments], eps)
+            outline = exact_rays._Outline([exact_rays._Surface(s) for s in segments], eps)
             t = ((np.arange(n_cells)[:, None] + 0.5 * (1.0 + exact_shadow._GAUSS_X))
                  / n_cells).ravel()
             for surf in outline:
@@ -106,7 +106,7 @@ def compare_decisions(n_phi=128, n_cells=8):
                                                               np.arange(n_phi), indexing="ij"))
                 px, py, pz = x[ring], r[ring] * np.cos(grid[j]), r[ring] * np.sin(grid[j])
                 dx, dz = -np.cos(a), -np.sin(a)
-                new = exact_shadow._hidden(outline, px, py, pz, dx, dz, eps)
+                new = exact_rays._hidden(outline, px, py, pz, dx, dz, eps)
                 old = numpy_hidden(outline, px, py, pz, dx, dz, eps)
                 n_rays += len(px)
                 n_hidden += int(np.sum(old))
@@ -114,18 +114,18 @@ def compare_decisions(n_phi=128, n_cells=8):
                 # the ring-sample kernel: facing test and rays of every (ring, azimuth)
                 x, r, nx, nr = (v[ring[::n_phi]] for v in surf.station(t))
                 ca, sa = -dx[::n_phi], -dz[::n_phi]
-                lit, ray, on, hz, hx = exact_shadow._sample_kernel(
+                lit, ray, on, hz, hx = exact_rays._sample_kernel(
                     x, r, nx, nr, ca, sa, np.sin(grid), np.cos(grid), eps, outline.table,
                     outline.n_sphere)
                 ri, rj = np.divmod(ray, n_phi)
-                hit = exact_shadow._sphere_hits(outline, r[ri] * np.cos(grid)[rj], ray, on, hz,
+                hit = exact_rays._sphere_hits(outline, r[ri] * np.cos(grid)[rj], ray, on, hz,
                                                 hx)
                 lit.reshape(-1)[hit] = False
                 facing = -(nx[:, None] * ca[:, None]
                            + nr[:, None] * np.sin(grid)[None, :] * sa[:, None]) > 0.0
                 n_differ += int(np.sum(lit.ravel() != (facing.ravel() & ~old)))
                 # the bisection's point kernel: the same points one by one
-                point = exact_shadow._lit(outline, *(v.repeat(n_phi) for v in (x, r, nx, nr)),
+                point = exact_rays._lit(outline, *(v.repeat(n_phi) for v in (x, r, nx, nr)),
                                           grid[j], -dx, -dz, eps)
                 n_differ += int(np.sum(point != (facing.ravel() & ~old)))
     return n_rays, n_hidden, n_differ

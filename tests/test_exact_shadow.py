@@ -155,7 +155,7 @@ def test_compiled_quadratic_roots_by_hand():
     # The compiled root solver of the ray hits against the roots worked by hand: distinct,
     # double, none, linear (a below 1e-14), and a small root that the textbook formula
     # would lose to cancellation (t^2 + 1e8 t + 1: roots -1e-8 (1 + 1e-16 ...) and -1e8).
-    from trailblazer.aero.exact_shadow import _roots
+    from trailblazer.aero.exact_rays import _roots
 
     assert sorted(_roots(1.0, -3.0, 2.0)) == [1.0, 2.0]
     assert sorted(_roots(2.0, 0.0, -8.0)) == [-2.0, 2.0]
@@ -170,7 +170,7 @@ def test_compiled_quadratic_roots_by_hand():
 def test_ray_hits_of_a_hemisphere_and_disc_by_hand():
     # Outline: the quarter arc about (1, 0) of radius 1 from the nose (0, 0) to (1, 1), then
     # the flat disc x = 1 back to the axis: a hemisphere, flat face aft. Rays decided by hand.
-    from trailblazer.aero.exact_shadow import _hidden, _Outline, _Surface
+    from trailblazer.aero.exact_rays import _hidden, _Outline, _Surface
 
     segments = [Segment("arc", (0.0, 0.0), (1.0, 1.0), "modified", "nose", center=(1.0, 0.0)),
                 Segment("line", (1.0, 1.0), (1.0, 0.0), "modified", "base")]
