@@ -10,10 +10,11 @@ three vertices. Candidate triangles for each point come from a uniform grid over
 projected triangles' bounding boxes, built once per flow direction by a counting sort, so
 the cost per direction is about proportional to the number of faces.
 
-The two loops (filling the grid, testing each point against its cell's triangles) are
-compiled by Numba; the arithmetic is the same double-precision sequence as NumPy's (no
-fast-math, no fused multiply-add), so every decision matches the vectorised form that
-``benchmarks/bench_raycast.py`` keeps as its reference.
+The loops (the projected triangles' table and boxes, the grid, testing each point against
+its cell's triangles) are compiled by Numba; the arithmetic is the same double-precision
+sequence as NumPy's (no fast-math, no fused multiply-add), so every decision matches the
+vectorised form that ``benchmarks/bench_raycast.py`` keeps as its reference. The
+projections of the vertices (matrix products) stay NumPy's.
 
 Units: any consistent length unit; directions are unit vectors.
 """
