@@ -127,18 +127,13 @@ class _Outline(tuple):
 def _roots(a, b, c):
     """Both real roots of a t^2 + b t + c = 0 (NaN where none), cancellation-free."""
     disc = b * b - 4.0 * a * c
-    real = disc >= 0.0
-    sq = math.sqrt(disc if real else 0.0)
+    if not disc >= 0.0:
+        return np.nan, np.nan
+    sq = math.sqrt(disc)
     q = -0.5 * (b + (sq if b >= 0.0 else -sq))
     if abs(a) < 1e-14:
-        t1 = -c / b if b != 0.0 else np.nan
-        t2 = np.nan
-    else:
-        t1 = q / a
-        t2 = c / q
-    if not real:
-        return np.nan, np.nan
-    return t1, t2
+        return (-c / b if b != 0.0 else np.nan), np.nan
+    return q / a, c / q
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
