@@ -5,7 +5,8 @@ from its vertex rays, bisection of the shadow edge along its edges and a straigh
 second order in the facet size, checked against the exact shadowed integral of
 :mod:`trailblazer.aero.exact_shadow`. ``"centroid"`` (:func:`wetted_mask`) loads a face wholly
 or not at all by the ray from its centroid: first order where a shadow edge crosses the
-surface, kept for comparison. Rays are cast by :mod:`trailblazer.geometry.raycast`.
+surface, kept for comparison. Rays are cast by :mod:`trailblazer.geometry.raycast`;
+:class:`RayCache` lets several sweeps over the same angles of one mesh share its grids.
 """
 
 from __future__ import annotations
