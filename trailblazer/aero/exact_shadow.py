@@ -5,7 +5,8 @@ of straight segments and circular arcs centred on the axis. Revolved, they are c
 frustums (cylinders), flat annuli (disks) and spherical segments, and whether the ray from
 a surface point upstream (along -V_hat) meets one of them is decided in closed form: a
 quadratic for a cone or a sphere, a plane crossing for an annulus, each hit then checked
-against the segment's extent. No triangles, no mesh: this module shares nothing with
+against the segment's extent (:mod:`trailblazer.aero.exact_rays`, compiled loops with the
+arithmetic of NumPy). No triangles, no mesh: this module shares nothing with
 :mod:`trailblazer.panel` and :mod:`trailblazer.raycast` but the outline, the pressure laws
 and the axes, so it is an independent check of them.
 
@@ -34,10 +35,10 @@ Lengths in any unit shared by the configuration, ``moment_center_x`` and ``ref_l
 
 from __future__ import annotations
 
-import math
-
+import numba
 import numpy as np
 
+from trailblazer.aero.exact_rays import _lit, _Outline, _sample_kernel, _sphere_hits, _Surface
 from trailblazer.validate import check_finite, check_greater, check_range
 
 __all__ = ["coefficients", "Reference"]
@@ -63,161 +64,46 @@ _TO_ENDS = _lagrange_weights(_GAUSS_X, np.array([-1.0, 1.0]))
 _END_MARGIN = 0.5 * (1.0 - _GAUSS_X[-1]) / 2.0
 _MAX_DEPTH = 24          # smallest cell: 2^-24 of a segment
 _BISECTIONS = 24         # azimuth of a shadow edge to 2 pi / n_phi / 2^24
-# Slack of the box test that skips rays which cannot reach a surface, in units of ``eps``
-# (1e-9 of the outline's size): 1e-3 of the size, far above the error of a computed hit
-# (at worst ~1e-8 of the size, for a ray tangent to a surface).
-_REACH_MARGIN = 1e6
 _RING_BATCH = 2**19      # azimuth samples per batch of rings (memory, not accuracy)
 
 
-class _Surface:
-    """One outline segment revolved about the x axis, with closed-form ray hits."""
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _cell_integrals(a, b, lit, grid, cos_grid, sin_2grid, cos3_grid, edge, cos_edge,
+                    sin_2edge, cos3_edge):
+    """Per ring and azimuth cell, the integrals of (a + b sin phi)^2 and of it times sin phi.
 
-    def __init__(self, seg):
-        self.seg = seg
-        self.law = seg.law
-        self.component = seg.component
-        self.length = seg.length
-        (x0, r0), (x1, r1) = seg.start, seg.end
-        if seg.kind == "arc":
-            xc, rc = seg.center
-            if abs(rc) > 1e-12 * max(1.0, abs(xc)):
-                raise ValueError(f"arc centre must lie on the axis, got r_c = {rc}")
-            self.kind = "sphere"
-            self.xc = xc
-            self.radius = math.dist(seg.start, seg.center)
-            self.a0 = math.atan2(r0, x0 - xc)
-            self.sweep = seg._sweep()
-            a1 = self.a0 + self.sweep
-            self.a_lo, self.a_hi = min(self.a0, a1), max(self.a0, a1)
-            self.box_x = (xc + self.radius * math.cos(self.a_hi),
-                          xc + self.radius * math.cos(self.a_lo))
-            self.box_r = self.radius if self.a_lo <= 0.5 * math.pi <= self.a_hi else (
-                self.radius * max(math.sin(self.a_lo), math.sin(self.a_hi)))
-        elif seg.kind == "line":
-            self.p0 = np.array([x0, r0], dtype=float)
-            self.p1 = np.array([x1, r1], dtype=float)
-            dx, dr = x1 - x0, r1 - r0
-            self.normal = np.array([-dr, dx]) / math.hypot(dx, dr)  # left of travel: outward
-            if abs(dx) <= 1e-12 * math.hypot(dx, dr):
-                self.kind = "plane"
-                self.x0 = x0
-                self.r_lo, self.r_hi = min(r0, r1), max(r0, r1)
-                self.box_x = (x0, x0)
-            else:
-                self.kind = "cone"
-                self.slope = dr / dx
-                self.c0 = r0 - self.slope * x0
-                self.x_lo, self.x_hi = min(x0, x1), max(x0, x1)
-                self.box_x = (self.x_lo, self.x_hi)
-            self.box_r = max(abs(r0), abs(r1))
-        else:
-            raise ValueError(f"segment kind must be 'line' or 'arc', got {seg.kind!r}")
-
-    def station(self, t):
-        """x, r, n_x, n_r at the fractions ``t`` of the segment (arrays)."""
-        if self.kind == "sphere":
-            a = self.a0 + t * self.sweep
-            c, s = np.cos(a), np.sin(a)
-            sign = -math.copysign(1.0, self.sweep)  # left of travel
-            return self.xc + self.radius * c, self.radius * s, sign * c, sign * s
-        xr = self.p0 + t[:, None] * (self.p1 - self.p0)
-        return (xr[:, 0], xr[:, 1], np.full(len(t), self.normal[0]),
-                np.full(len(t), self.normal[1]))
-
-    def reachable(self, px, py2, dx, margin):
-        """False where the ray from x = ``px`` along x-direction ``dx``, at squared distance
-        >= ``py2`` from the axis, cannot meet this surface (its box widened by ``margin``).
-
-        Along the ray x moves monotonically with the sign of dx (x = px + t dx, t > 0), and
-        the distance from the axis, sqrt(py^2 + (pz + t dz)^2), never falls below |py|.
-        """
-        x_lo, x_hi = self.box_x
-        away = ((dx <= 0.0) & (px < x_lo - margin)) | ((dx >= 0.0) & (px > x_hi + margin))
-        return ~away & (py2 <= (self.box_r + margin) ** 2)
-
-    def hit(self, px, py, pz, dx, dz, eps):
-        """True where the ray p + t d, d = (dx, 0, dz) unit, meets this surface at t > eps."""
-        if self.kind == "plane":
-            with np.errstate(divide="ignore", invalid="ignore"):
-                t = (self.x0 - px) / dx
-                rho2 = py * py + (pz + t * dz) ** 2
-            return (np.abs(dx) > 1e-14) & (t > eps) & (rho2 >= self.r_lo**2) & (
-                rho2 <= self.r_hi**2)
-        if self.kind == "cone":
-            m, c0 = self.slope, self.c0
-            w = c0 + m * px
-            a = dz * dz - m * m * dx * dx
-            b = 2.0 * (pz * dz - m * dx * w)
-            c = py * py + pz * pz - w * w
-        else:
-            qx = px - self.xc
-            a = np.ones_like(px)
-            b = 2.0 * (qx * dx + pz * dz)
-            c = qx * qx + py * py + pz * pz - self.radius**2
-        out = np.zeros(len(px), dtype=bool)
-        for t in _roots(a, b, c):
-            ok = np.isfinite(t) & (t > eps)
-            hx = px + t * dx
-            if self.kind == "cone":
-                ok &= (hx >= self.x_lo) & (hx <= self.x_hi)
-            else:
-                rho = np.hypot(py, pz + t * dz)
-                ang = np.arctan2(rho, hx - self.xc)
-                ok &= (ang >= self.a_lo) & (ang <= self.a_hi)
-            out |= ok
-        return out
-
-
-def _roots(a, b, c):
-    """Both real roots of a t^2 + b t + c = 0 (NaN where none), cancellation-free."""
-    a = np.broadcast_to(np.asarray(a, dtype=float), np.shape(b))
-    disc = b * b - 4.0 * a * c
-    real = disc >= 0.0
-    sq = np.sqrt(np.where(real, disc, 0.0))
-    q = -0.5 * (b + np.where(b >= 0.0, sq, -sq))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        linear = np.abs(a) < 1e-14
-        t1 = np.where(linear, np.where(b != 0.0, -c / b, np.nan), q / a)
-        t2 = np.where(linear, np.nan, c / q)
-    t1 = np.where(real, t1, np.nan)
-    t2 = np.where(real, t2, np.nan)
-    return t1, t2
-
-
-def _lit(surfaces, x, r, nx, nr, phi, ca, sa, eps, *, sin_phi=None, cos_phi=None):
-    """Facing the flow (cos alpha, 0, sin alpha) and not hidden, at (x, r cos phi, r sin phi).
-
-    ``sin_phi`` and ``cos_phi`` may be given precomputed (the same values np.sin and np.cos
-    return elementwise).
+    Cell j spans grid[j] .. grid[j + 1]; it is integrated where either end is lit, from the
+    shadow edge on where it rises in the cell, up to the edge where it falls. The edges
+    (and their cos, sin 2 phi, cos^3, computed in NumPy) are listed in row-major order of
+    the cells whose two ends differ. Arithmetic of :func:`_primitives`; 0 elsewhere.
     """
-    s = np.sin(phi) if sin_phi is None else sin_phi
-    lit = -(nx * ca + nr * s * sa) > 0.0
-    idx = np.nonzero(lit)[0]
-    if len(idx):
-        c = np.cos(phi[idx]) if cos_phi is None else cos_phi[idx]
-        px, py, pz = x[idx], r[idx] * c, r[idx] * s[idx]
-        dx, dz = -ca[idx], -sa[idx]
-        lit[idx[_hidden(surfaces, px, py, pz, dx, dz, eps)]] = False
-    return lit
+    k, n_phi = lit.shape[0], lit.shape[1] - 1
+    d0 = np.zeros((k, n_phi))
+    d1 = np.zeros((k, n_phi))
+    e = 0
+    for i in range(k):
+        ai, bi = a[i], b[i]
+        for j in range(n_phi):
+            lo_lit, hi_lit = lit[i, j], lit[i, j + 1]
+            if not (lo_lit or hi_lit):
+                continue
+            p0, c0, s0, q0 = grid[j], cos_grid[j], sin_2grid[j], cos3_grid[j]
+            p1, c1, s1, q1 = grid[j + 1], cos_grid[j + 1], sin_2grid[j + 1], cos3_grid[j + 1]
+            if lo_lit != hi_lit:
+                if lo_lit:
+                    p1, c1, s1, q1 = edge[e], cos_edge[e], sin_2edge[e], cos3_edge[e]
+                else:
+                    p0, c0, s0, q0 = edge[e], cos_edge[e], sin_2edge[e], cos3_edge[e]
+                e += 1
+            f0a, f1a = _primitives(ai, bi, p0, c0, s0, q0)
+            f0b, f1b = _primitives(ai, bi, p1, c1, s1, q1)
+            d0[i, j] = f0b - f0a
+            d1[i, j] = f1b - f1a
+    return d0, d1
 
 
-def _hidden(surfaces, px, py, pz, dx, dz, eps):
-    """True where the upstream ray from (px, py, pz) along (dx, 0, dz) meets a surface."""
-    hidden = np.zeros(len(px), dtype=bool)
-    py2 = py * py
-    for surf in surfaces:
-        # Only rays that can reach the surface's box are traced: x moves monotonically
-        # along the ray (with the sign of dx) and its distance from the axis never falls
-        # below |py|. The skipped rays have no hit (see _Surface.reachable).
-        todo = np.nonzero(~hidden & surf.reachable(px, py2, dx, _REACH_MARGIN * eps))[0]
-        if len(todo) == 0:
-            continue
-        hidden[todo] = surf.hit(px[todo], py[todo], pz[todo], dx[todo], dz[todo], eps)
-    return hidden
-
-
-def _ring_primitives(a, b, phi, cos_phi, sin_2phi, cos3_phi):
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _primitives(a, b, phi, cos_phi, sin_2phi, cos3_phi):
     """Antiderivatives in phi of (a + b sin phi)^2 and (a + b sin phi)^2 sin phi.
 
     ``cos_phi``, ``sin_2phi`` and ``cos3_phi`` are cos(phi), sin(2 phi) and cos(phi)**3.
@@ -246,7 +132,6 @@ def _ring_integrals(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
 
 def _ring_batch(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
     """:func:`_ring_integrals` of one batch of rings."""
-    k = len(x)
     a = -nx * ca
     b = -nr * sa
     # Samples include the pitch plane (phi = -90 and +90 deg, with n_phi a multiple of 4),
@@ -255,12 +140,13 @@ def _ring_batch(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
     sin_grid, cos_grid, sin_2grid = np.sin(grid), np.cos(grid), np.sin(2.0 * grid)
     cos3_grid = cos_grid**3
     # The facing test and the rays of every sample (ring i, azimuth j) at once.
-    lit = -(nx[:, None] * ca[:, None] + nr[:, None] * sin_grid[None, :n_phi] * sa[:, None]) > 0.0
-    ri, rj = np.nonzero(lit)
-    if len(ri):
-        hid = _hidden(surfaces, x[ri], r[ri] * cos_grid[rj], r[ri] * sin_grid[rj], -ca[ri],
-                      -sa[ri], eps)
-        lit[ri[hid], rj[hid]] = False
+    lit, ray, surf, hz, hx = _sample_kernel(x, r, nx, nr, ca, sa, sin_grid[:n_phi],
+                                            cos_grid[:n_phi], eps, surfaces.table,
+                                            surfaces.n_sphere)
+    if len(ray):
+        ri, rj = np.divmod(ray, n_phi)
+        hit = _sphere_hits(surfaces, r[ri] * cos_grid[rj], ray, surf, hz, hx)
+        lit.reshape(-1)[hit] = False
     lit = np.concatenate([lit, lit[:, :1]], axis=1)
     lo_lit, hi_lit = lit[:, :-1], lit[:, 1:]
     # Edges of the lit set: bisect every cell whose two ends differ.
@@ -268,35 +154,20 @@ def _ring_batch(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
     lo = grid[jj].copy()
     hi = grid[jj + 1].copy()
     state_lo = lo_lit[ii, jj]
+    edge_rings = x[ii], r[ii], nx[ii], nr[ii]
+    edge_flow = ca[ii], sa[ii]
     for _ in range(_BISECTIONS):
         mid = 0.5 * (lo + hi)
-        now = _lit(surfaces, x[ii], r[ii], nx[ii], nr[ii], mid, ca[ii], sa[ii], eps)
+        now = _lit(surfaces, *edge_rings, mid, *edge_flow, eps)
         same = now == state_lo
         lo = np.where(same, mid, lo)
         hi = np.where(same, hi, mid)
     edge = 0.5 * (lo + hi)
-    # Cell ends: phi_j .. phi_j+1, shortened to the edge where the state changes; only the
-    # cells that are lit over some part are integrated.
-    use = lo_lit | hi_lit
-    ui, uj = np.nonzero(use)
-    start, stop = grid[uj], grid[uj + 1]
-    cos_start, cos_stop = cos_grid[uj], cos_grid[uj + 1]
-    sin2_start, sin2_stop = sin_2grid[uj], sin_2grid[uj + 1]
-    cube_start, cube_stop = cos3_grid[uj], cos3_grid[uj + 1]
-    # position of each edge cell among the used cells (both are in row-major order)
-    at = np.searchsorted(ui * n_phi + uj, ii * n_phi + jj)
-    rise, fall = at[~state_lo], at[state_lo]   # lit from the edge on / lit up to the edge
-    for pos, edges, ends in ((rise, edge[~state_lo], (start, cos_start, sin2_start, cube_start)),
-                             (fall, edge[state_lo], (stop, cos_stop, sin2_stop, cube_stop))):
-        c = np.cos(edges)
-        ends[0][pos], ends[1][pos], ends[2][pos], ends[3][pos] = (edges, c, np.sin(2.0 * edges),
-                                                                  c**3)
-    f0a, f1a = _ring_primitives(a[ui], b[ui], start, cos_start, sin2_start, cube_start)
-    f0b, f1b = _ring_primitives(a[ui], b[ui], stop, cos_stop, sin2_stop, cube_stop)
-    d0 = np.zeros((k, n_phi))
-    d1 = np.zeros((k, n_phi))
-    d0[ui, uj] = f0b - f0a
-    d1[ui, uj] = f1b - f1a
+    cos_edge = np.cos(edge)
+    # Cells phi_j .. phi_j+1, shortened to the edge where the state changes; only the cells
+    # that are lit over some part are integrated.
+    d0, d1 = _cell_integrals(a, b, lit, grid, cos_grid, sin_2grid, cos3_grid, edge, cos_edge,
+                             np.sin(2.0 * edge), cos_edge**3)
     return d0.sum(axis=1), d1.sum(axis=1)
 
 
@@ -456,9 +327,9 @@ def coefficients(config, alpha_deg, cp_max, moment_center_x, ref_area, ref_lengt
     segments = list(config.segments()) if hasattr(config, "segments") else list(config)
     if not segments:
         raise ValueError("config must be a Configuration or a non-empty list of Segments")
-    surfaces = [_Surface(s) for s in segments]
     corners = np.array([s.start for s in segments] + [s.end for s in segments], dtype=float)
     eps = 1e-9 * float(np.ptp(corners, axis=0).max() or 1.0)
+    surfaces = _Outline([_Surface(s) for s in segments], eps)
     per_seg, errors = _integrate(surfaces, np.radians(alpha), cp_max, xm, ref_area,
                                  ref_length, int(n_phi), tol, int(n_cells), eps)
 

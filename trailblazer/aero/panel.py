@@ -63,6 +63,7 @@ Lengths: any unit, the same for the mesh vertices, ``moment_center_x``, ``ref_le
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from trailblazer.aero.convergence import max_relative_error, richardson_extrapolate
@@ -83,9 +84,17 @@ from trailblazer.aero.pressure_laws import (
     surface_cp,
     surface_cp_fraction,
 )
-from trailblazer.aero.shadow import SHADOW_RULES, _check_shadow, visible_fraction, wetted_mask
+from trailblazer.aero.shadow import (
+    SHADOW_RULES,
+    RayCache,
+    _check_shadow,
+    _fractions,
+    _wetted,
+    visible_fraction,
+    wetted_mask,
+)
 from trailblazer.bisection import bisect_switch
-from trailblazer.geometry.raycast import occluded
+from trailblazer.geometry.raycast import ParallelRays
 from trailblazer.validate import check_finite, check_greater, check_range
 
 __all__ = [
@@ -96,6 +105,7 @@ __all__ = [
     "exposed_faces",
     "flow_direction",
     "SHADOW_RULES",
+    "RayCache",
     "wetted_mask",
     "visible_fraction",
     "pressure_coefficients",
@@ -128,13 +138,19 @@ def _check_laws(laws, cp_max):
 
 def _shadow(geometry, alpha, shadowing, shadow, rays=None):
     """sin(delta) (k, m), loaded fraction (k, m) and visible-part centroids (k, m, 3) or None."""
-    s = _sin_delta(geometry, flow_direction(alpha))
+    v_hat = flow_direction(alpha)
+    s = _sin_delta(geometry, v_hat)
+    fraction, centroid = _shadow_of(geometry, v_hat, s, shadowing, shadow, rays)
+    return s, fraction, centroid
+
+
+def _shadow_of(geometry, v_hat, s, shadowing, shadow, rays):
+    """Loaded fraction (k, m) and visible-part centroids (k, m, 3) or None, given sin(delta)
+    ``s`` (k, m) of the flow directions ``v_hat`` (k, 3): :func:`visible_fraction` or
+    :func:`wetted_mask` without computing the facing faces again."""
     if shadow == "fraction":
-        fraction, centroid = visible_fraction(geometry, alpha, shadowing=shadowing, rays=rays)
-    else:
-        fraction = wetted_mask(geometry, alpha, shadowing=shadowing).astype(float)
-        centroid = None
-    return s, fraction.reshape(len(alpha), -1), centroid
+        return _fractions(geometry, v_hat, s > 0.0, shadowing, rays)
+    return _wetted(geometry, v_hat, s > 0.0, shadowing, rays).astype(float), None
 
 
 def _law_loads(geometry, s, fraction, centroid, laws, kinds=None):
@@ -173,14 +189,20 @@ def _loads(geometry, alpha, cp_max, shadowing, shadow, rays=None, laws=None):
     v_hat = flow_direction(alpha)
     s = _sin_delta(geometry, v_hat)
     peak = np.where(geometry.law == "impact", 2.0, cp_max)
-    if shadow == "fraction":
-        fraction, centroid = visible_fraction(geometry, alpha, shadowing=shadowing, rays=rays)
-    else:
-        fraction = wetted_mask(geometry, alpha, shadowing=shadowing).astype(float)
-        centroid = None
-    fraction = fraction.reshape(len(alpha), -1)
-    cp = np.where(s > 0.0, peak * s * s, 0.0) * fraction
-    return cp, fraction, centroid
+    fraction, centroid = _shadow_of(geometry, v_hat, s, shadowing, shadow, rays)
+    return _newtonian_cp(s, peak, fraction), fraction, centroid
+
+
+@numba.njit(cache=True, nogil=True)
+def _newtonian_cp(s, peak, fraction):
+    """Cp (k, m): ``np.where(s > 0, peak * s * s, 0) * fraction`` in one pass (the same
+    operations in the same order)."""
+    cp = np.empty(s.shape)
+    for i in range(s.shape[0]):
+        for j in range(s.shape[1]):
+            v = s[i, j]
+            cp[i, j] = (peak[j] * v * v if v > 0.0 else 0.0) * fraction[i, j]
+    return cp
 
 
 def pressure_coefficients(mesh, alpha_deg, cp_max, *, shadowing=True, shadow="fraction",
@@ -238,10 +260,22 @@ def _integrate(geometry, cp, centroid, moment_center_x, ref_area, ref_length, ma
         my = (arm_z * fx - arm_x * fz) / ref_length
         cm = cp @ my
     else:
-        arm_x = centroid[..., 0] - moment_center_x
-        arm_z = centroid[..., 2]
-        cm = np.einsum("km,km->k", cp, (arm_z * fx - arm_x * fz) / ref_length)
+        cm = np.einsum("km,km->k", cp, _moment_arms(centroid, fx, fz, float(moment_center_x),
+                                                      float(ref_length)))
     return {"CN": cp @ fz, "CA": cp @ fx, "Cm": cm}
+
+
+@numba.njit(cache=True, nogil=True)
+def _moment_arms(centroid, fx, fz, xm, ref_length):
+    """Pitching moment per unit Cp of each face at each angle, (k, m): the NumPy form
+    ``(arm_z * fx - arm_x * fz) / ref_length`` with arm = load point - (xm, 0, 0), in one
+    pass (the same operations in the same order)."""
+    k, m = centroid.shape[0], centroid.shape[1]
+    out = np.empty((k, m))
+    for i in range(k):
+        for j in range(m):
+            out[i, j] = (centroid[i, j, 2] * fx[j] - (centroid[i, j, 0] - xm) * fz[j]) / ref_length
+    return out
 
 def _result(geometry, alpha, scalar, cp, fraction, centroid, moment_center_x, ref_area,
             ref_length):
@@ -301,7 +335,8 @@ def coefficients(mesh, alpha_deg, cp_max, moment_center_x, ref_area, ref_length,
         (:func:`visible_fraction`, second order); ``"centroid"`` loads a face wholly or not
         at all by its centroid's ray (:func:`wetted_mask`, first order near shadow edges).
     rays : callable, optional
-        Ray caster factory for the ``"fraction"`` rule (see :func:`visible_fraction`).
+        Ray caster factory of both rules (see :func:`visible_fraction` and
+        :func:`wetted_mask`; :class:`trailblazer.aero.shadow.RayCache` reuses grids).
     laws : trailblazer.aero.pressure_laws.LawSet, optional
         Pressure law per surface kind (module docstring); None (default) keeps the note's
         law on the mesh's ``law`` labels, unchanged.
@@ -366,7 +401,7 @@ def coefficients_by_law(mesh, alpha_deg, laws, moment_center_x, ref_area, ref_le
     return out
 
 
-def _component_wetted(geometry, mask_faces, alpha_deg, shadowing, shadow):
+def _component_wetted(geometry, mask_faces, alpha_deg, shadowing, shadow, rays=None):
     """True if any face of the component faces the flow and (optionally) is reached.
 
     Centroid rule: some facing face's centroid is reached. Fraction rule: some vertex of a
@@ -383,11 +418,11 @@ def _component_wetted(geometry, mask_faces, alpha_deg, shadowing, shadow):
         points, self_faces = geometry.centroid[idx], idx
     else:
         points, self_faces = geometry.vertices[np.unique(geometry.faces[idx])], None
-    hidden = occluded(points, -v_hat, geometry.vertices, geometry.faces, self_faces=self_faces)
-    return bool(np.any(~hidden))
+    caster = (rays or ParallelRays)(-v_hat, geometry.vertices, geometry.faces)
+    return bool(np.any(~caster.occluded(points, self_faces=self_faces)))
 
 def onset_alpha_deg(mesh, component="antenna", *, alpha_min_deg=0.0, alpha_max_deg=90.0,
-                    step_deg=0.5, tol_deg=1e-3, shadowing=True, shadow="fraction"):
+                    step_deg=0.5, tol_deg=1e-3, shadowing=True, shadow="fraction", rays=None):
     """Smallest angle of attack at which any face of a component carries Newtonian load.
 
     The component is loaded when a face of it faces the flow and some of it is reached by
@@ -415,6 +450,10 @@ def onset_alpha_deg(mesh, component="antenna", *, alpha_min_deg=0.0, alpha_max_d
         the flow).
     shadow : {"fraction", "centroid"}
         Which points of a face must be reached (see above).
+    rays : callable, optional
+        Ray caster factory (see :func:`wetted_mask`); a
+        :class:`trailblazer.aero.shadow.RayCache` shared by the onsets of both rules on one
+        mesh builds the grid of each scanned angle once.
 
     Returns
     -------
@@ -440,7 +479,7 @@ def onset_alpha_deg(mesh, component="antenna", *, alpha_min_deg=0.0, alpha_max_d
     mask = geometry.component == component
 
     def loaded(alpha):
-        return _component_wetted(geometry, mask, alpha, shadowing, shadow)
+        return _component_wetted(geometry, mask, alpha, shadowing, shadow, rays)
 
     if loaded(lo):
         return float(lo)

@@ -5,17 +5,20 @@ from its vertex rays, bisection of the shadow edge along its edges and a straigh
 second order in the facet size, checked against the exact shadowed integral of
 :mod:`trailblazer.aero.exact_shadow`. ``"centroid"`` (:func:`wetted_mask`) loads a face wholly
 or not at all by the ray from its centroid: first order where a shadow edge crosses the
-surface, kept for comparison. Rays are cast by :mod:`trailblazer.geometry.raycast`.
+surface, kept for comparison. Rays are cast by :mod:`trailblazer.geometry.raycast`;
+:class:`RayCache` lets several sweeps over the same angles of one mesh share its grids.
 """
 
 from __future__ import annotations
 
+from collections import OrderedDict
+
 import numpy as np
 
 from trailblazer.aero.faces import _check_alpha, _geometry, _sin_delta, flow_direction
-from trailblazer.geometry.raycast import ParallelRays, occluded
+from trailblazer.geometry.raycast import ParallelRays
 
-__all__ = ["SHADOW_RULES", "wetted_mask", "visible_fraction"]
+__all__ = ["SHADOW_RULES", "wetted_mask", "visible_fraction", "RayCache"]
 
 #: Shadow rules: ``"fraction"`` loads the visible part of each face (second order),
 #: ``"centroid"`` loads a face wholly or not at all by its centroid's ray (first order).
@@ -33,7 +36,7 @@ def _check_shadow(shadow):
         raise ValueError(f"shadow must be one of {SHADOW_RULES}, got {shadow!r}")
     return shadow
 
-def wetted_mask(mesh, alpha_deg, *, shadowing=True):
+def wetted_mask(mesh, alpha_deg, *, shadowing=True, rays=None):
     """Faces that face the flow and whose centroid the free stream reaches (centroid rule).
 
     This is the all-or-nothing test of the ``"centroid"`` shadow rule; the default
@@ -47,6 +50,10 @@ def wetted_mask(mesh, alpha_deg, *, shadowing=True):
         Angle(s) of attack, deg, in [0, 180].
     shadowing : bool
         If True, faces whose centroid is hidden from the free stream carry no pressure.
+    rays : callable, optional
+        Ray caster factory ``rays(direction, vertices, faces)`` returning an object with
+        ``occluded(points, *, self_faces=None)``; default
+        :class:`trailblazer.raycast.ParallelRays` (:class:`RayCache` reuses its grids).
 
     Returns
     -------
@@ -56,16 +63,59 @@ def wetted_mask(mesh, alpha_deg, *, shadowing=True):
     geometry = _geometry(mesh)
     alpha, scalar = _check_alpha(alpha_deg)
     v_hat = flow_direction(alpha)
-    facing = _sin_delta(geometry, v_hat) > 0.0
+    facing = _wetted(geometry, v_hat, _sin_delta(geometry, v_hat) > 0.0, shadowing, rays)
+    return facing[0] if scalar else facing
+
+
+def _wetted(geometry, v_hat, facing, shadowing, rays=None):
+    """:func:`wetted_mask` (k, m) from the flow directions and the facing faces (changed)."""
     if shadowing:
-        for k in range(len(alpha)):
+        for k in range(len(v_hat)):
             idx = np.nonzero(facing[k] & ~geometry.exposed)[0]
             if len(idx) == 0:
                 continue
-            hidden = occluded(geometry.centroid[idx], -v_hat[k], geometry.vertices,
-                              geometry.faces, self_faces=idx)
+            caster = (rays or ParallelRays)(-v_hat[k], geometry.vertices, geometry.faces)
+            hidden = caster.occluded(geometry.centroid[idx], self_faces=idx)
             facing[k, idx[hidden]] = False
-    return facing[0] if scalar else facing
+    return facing
+
+
+class RayCache:
+    """Ray caster factory that keeps the grids it built, for the ``rays`` argument.
+
+    ``RayCache()(direction, vertices, faces)`` returns the
+    :class:`trailblazer.geometry.raycast.ParallelRays` of that flow direction and mesh,
+    built on the first request and reused for the same direction (bitwise) and the same
+    vertex and face arrays (the same objects). Two sweeps over the same angles of one mesh,
+    such as the two shadow rules or the onset scans of both rules, then build each grid
+    once. A reused grid is the one a new ParallelRays would build, so no result changes.
+
+    Parameters
+    ----------
+    size : int
+        Most grids kept (the least recently used goes first), >= 1. A grid of a mesh of m
+        faces holds about 100 m bytes.
+    """
+
+    def __init__(self, size=64):
+        if int(size) != size or size < 1:
+            raise ValueError(f"size must be an integer >= 1, got {size!r}")
+        self.size = int(size)
+        self._grids: OrderedDict = OrderedDict()
+
+    def __call__(self, direction, vertices, faces):
+        """The ParallelRays of ``direction`` over the mesh (vertices, faces)."""
+        d = np.asarray(direction, dtype=float)
+        key = (d.tobytes(), d.shape, id(vertices), id(faces))
+        entry = self._grids.get(key)
+        if entry is not None and entry[1] is vertices and entry[2] is faces:
+            self._grids.move_to_end(key)
+            return entry[0]
+        rays = ParallelRays(direction, vertices, faces)
+        self._grids[key] = (rays, vertices, faces)
+        while len(self._grids) > self.size:
+            self._grids.popitem(last=False)
+        return rays
 
 def _edge_cuts(rays, o, p, q, o_seen):
     """Fractions t1, t2 along o->p and o->q where the visibility first differs from o's."""
@@ -82,8 +132,11 @@ def _edge_cuts(rays, o, p, q, o_seen):
     t = 0.5 * (lo + hi)
     return t[:len(o)], t[len(o):]
 
-def _fraction_one(geometry, v_hat, facing, rays_type=None):
+def _fraction_one(geometry, v_hat, facing, fraction, centroid, rays_type=None):
     """Visible fraction and visible-part centroid of each face at one flow direction.
+
+    Written into ``fraction`` (m,) and ``centroid`` (m, 3), which hold ``facing`` and the
+    face centroids on entry: only the faces that need ray casting are changed.
 
     Faces that face the flow and are not exposed are tested at their three vertices and
     their centroid. All four agreeing: wholly visible or hidden. One vertex odd: the shadow
@@ -93,11 +146,9 @@ def _fraction_one(geometry, v_hat, facing, rays_type=None):
     edge twice, a thin lit or shadowed band) splits the triangle into four and repeats, at
     most ``_MAX_SPLITS`` times; then the centroid decides.
     """
-    frac = facing.astype(float)
-    centroid = geometry.centroid.copy()
     idx = np.nonzero(facing & ~geometry.exposed)[0]
     if len(idx) == 0:
-        return frac, centroid
+        return
     rays = (rays_type or ParallelRays)(-v_hat, geometry.vertices, geometry.faces)
     faces = geometry.faces[idx]
     used, inverse = np.unique(faces, return_inverse=True)
@@ -158,10 +209,9 @@ def _fraction_one(geometry, v_hat, facing, rays_type=None):
         tri = children.reshape(-1, 3, 3)
         owner = np.repeat(owner[split], 4)
         weight = np.repeat(weight[split] / 4.0, 4)
-    frac[idx] = area_sum
+    fraction[idx] = area_sum
     lit = area_sum > 0.0
     centroid[idx[lit]] = moment_sum[lit] / area_sum[lit][:, None]
-    return frac, centroid
 
 def visible_fraction(mesh, alpha_deg, *, shadowing=True, rays=None):
     """Area fraction of each face that faces the flow and is reached by the free stream.
@@ -197,12 +247,17 @@ def visible_fraction(mesh, alpha_deg, *, shadowing=True, rays=None):
     geometry = _geometry(mesh)
     alpha, scalar = _check_alpha(alpha_deg)
     v_hat = flow_direction(alpha)
-    facing = _sin_delta(geometry, v_hat) > 0.0
-    fraction = np.zeros(facing.shape)
-    centroid = np.broadcast_to(geometry.centroid, (len(alpha),) + geometry.centroid.shape).copy()
-    for k in range(len(alpha)):
-        if shadowing:
-            fraction[k], centroid[k] = _fraction_one(geometry, v_hat[k], facing[k], rays)
-        else:
-            fraction[k] = facing[k]
+    fraction, centroid = _fractions(geometry, v_hat, _sin_delta(geometry, v_hat) > 0.0,
+                                    shadowing, rays)
     return (fraction[0], centroid[0]) if scalar else (fraction, centroid)
+
+
+def _fractions(geometry, v_hat, facing, shadowing, rays=None):
+    """:func:`visible_fraction` (k, m) and (k, m, 3) from the flow directions and the facing
+    faces."""
+    fraction = facing.astype(float)
+    centroid = np.broadcast_to(geometry.centroid, (len(v_hat),) + geometry.centroid.shape).copy()
+    if shadowing:
+        for k in range(len(v_hat)):
+            _fraction_one(geometry, v_hat[k], facing[k], fraction[k], centroid[k], rays)
+    return fraction, centroid

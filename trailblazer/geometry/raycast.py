@@ -10,10 +10,11 @@ three vertices. Candidate triangles for each point come from a uniform grid over
 projected triangles' bounding boxes, built once per flow direction by a counting sort, so
 the cost per direction is about proportional to the number of faces.
 
-The two loops (filling the grid, testing each point against its cell's triangles) are
-compiled by Numba; the arithmetic is the same double-precision sequence as NumPy's (no
-fast-math, no fused multiply-add), so every decision matches the vectorised form that
-``benchmarks/bench_raycast.py`` keeps as its reference.
+The loops (the projected triangles' table and boxes, the grid, testing each point against
+its cell's triangles) are compiled by Numba; the arithmetic is the same double-precision
+sequence as NumPy's (no fast-math, no fused multiply-add), so every decision matches the
+vectorised form that ``benchmarks/bench_raycast.py`` keeps as its reference. The
+projections of the vertices (matrix products) stay NumPy's.
 
 Units: any consistent length unit; directions are unit vectors.
 """
@@ -56,84 +57,106 @@ def projection_basis(direction):
     return e1, e2
 
 
-def _grid(lo, hi, n_faces_hint):
-    """Uniform grid over the projected triangles' bounding boxes ``lo``, ``hi`` (m, 2):
-    return cell size, origin, shape and the CSR of the triangles in each cell."""
-    origin = lo.min(axis=0)
-    extent = hi.max(axis=0) - origin
-    span = np.maximum(extent, 1e-300)
-    # Cell size near the typical triangle size: about one cell per face over the area,
-    # never smaller than the median bounding-box side (long slivers would flood the grid).
-    size = np.sqrt(span[0] * span[1] / max(n_faces_hint, 1))
-    median_side = np.median(np.maximum(hi - lo, 0.0), axis=0).max()
-    size = max(size, median_side, float(span.max()) / 4096.0)
-    while True:
-        shape = np.maximum(np.ceil(span / size).astype(np.int64), 1)
-        i0, i1, pairs = _cell_ranges(lo, hi, origin, size, shape)
-        if not (pairs > _MAX_PAIRS_PER_FACE * len(lo) and size < span.max()):
-            break
-        # A few huge boxes (triangles seen edge-on, long fans): coarsen the grid.
-        size *= 2.0
-    cell_tris, cell_start, cell_count = _fill_cells(i0, i1, int(shape[0]), int(shape[1]))
-    return size, origin, shape, cell_tris, cell_start, cell_count
-
-
 @numba.njit(cache=True, nogil=True)
-def _triangles(uv, depth, tris, min_det):
-    """Triangles of projected area above ``min_det``: their indices, the query table (one
-    row each: vertex a (u, v), the edge vectors over det, the depth of a and its increments
-    along the two edges) and their projected bounding boxes."""
+def _size(verts):
+    """Largest extent of the vertices along x, y or z (``np.ptp(verts, axis=0).max()``)."""
+    size = 0.0
+    for c in range(verts.shape[1]):
+        size = max(size, verts[:, c].max() - verts[:, c].min())
+    return size
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _triangles(uv, depth, tris, det_tol):
+    """Projected triangles: the kept ones, their row of the query table, their boxes.
+
+    A triangle is kept where its projected area is not zero (|det| > ``det_tol``). Row of
+    ``table``: vertex a (u, v), the two edge vectors pre-divided by det (so beta and gamma
+    need no division), the depth of a and the depth increments along the two edges.
+    ``lo``, ``hi``: the kept triangles' bounding boxes in (u, v).
+    """
     m = tris.shape[0]
-    keep = np.empty(m, dtype=np.int64)
-    n = 0
+    det = np.empty(m)
+    n_keep = 0
     for t in range(m):
-        a, b, c = tris[t, 0], tris[t, 1], tris[t, 2]
-        v0u, v0v = uv[b, 0] - uv[a, 0], uv[b, 1] - uv[a, 1]
-        v1u, v1v = uv[c, 0] - uv[a, 0], uv[c, 1] - uv[a, 1]
-        if abs(v0u * v1v - v0v * v1u) > min_det:
-            keep[n] = t
-            n += 1
-    keep = keep[:n]
-    table = np.empty((n, 9))
-    lo = np.empty((n, 2))
-    hi = np.empty((n, 2))
-    for k in range(n):
-        t = keep[k]
-        a, b, c = tris[t, 0], tris[t, 1], tris[t, 2]
-        au, av = uv[a, 0], uv[a, 1]
-        v0u, v0v = uv[b, 0] - au, uv[b, 1] - av
-        v1u, v1v = uv[c, 0] - au, uv[c, 1] - av
-        inv_det = 1.0 / (v0u * v1v - v0v * v1u)
-        da = depth[a]
-        table[k, 0], table[k, 1] = au, av
-        table[k, 2], table[k, 3] = v1v * inv_det, -v1u * inv_det
-        table[k, 4], table[k, 5] = -v0v * inv_det, v0u * inv_det
-        table[k, 6], table[k, 7], table[k, 8] = da, depth[b] - da, depth[c] - da
-        for axis in range(2):
-            pa, pb, pc = uv[a, axis], uv[b, axis], uv[c, axis]
-            low = pa if pa <= pb else pb
-            high = pa if pa >= pb else pb
-            lo[k, axis] = low if low <= pc else pc
-            hi[k, axis] = high if high >= pc else pc
-    return keep, table, lo, hi
+        i, j, k = tris[t, 0], tris[t, 1], tris[t, 2]
+        v0u, v0v = uv[j, 0] - uv[i, 0], uv[j, 1] - uv[i, 1]
+        v1u, v1v = uv[k, 0] - uv[i, 0], uv[k, 1] - uv[i, 1]
+        det[t] = v0u * v1v - v0v * v1u
+        if abs(det[t]) > det_tol:
+            n_keep += 1
+    tri_index = np.empty(n_keep, dtype=np.int64)
+    table = np.empty((n_keep, 9))
+    lo = np.empty((n_keep, 2))
+    hi = np.empty((n_keep, 2))
+    row = 0
+    for t in range(m):
+        if not abs(det[t]) > det_tol:
+            continue
+        i, j, k = tris[t, 0], tris[t, 1], tris[t, 2]
+        v0u, v0v = uv[j, 0] - uv[i, 0], uv[j, 1] - uv[i, 1]
+        v1u, v1v = uv[k, 0] - uv[i, 0], uv[k, 1] - uv[i, 1]
+        inv_det = 1.0 / det[t]
+        da = depth[i]
+        table[row, 0] = uv[i, 0]
+        table[row, 1] = uv[i, 1]
+        table[row, 2] = v1v * inv_det
+        table[row, 3] = -v1u * inv_det
+        table[row, 4] = -v0v * inv_det
+        table[row, 5] = v0u * inv_det
+        table[row, 6] = da
+        table[row, 7] = depth[j] - da
+        table[row, 8] = depth[k] - da
+        for c in range(2):
+            lo[row, c] = min(min(uv[i, c], uv[j, c]), uv[k, c])
+            hi[row, c] = max(max(uv[i, c], uv[j, c]), uv[k, c])
+        tri_index[row] = t
+        row += 1
+    return tri_index, table, lo, hi
 
 
-@numba.njit(cache=True, nogil=True)
-def _cell_ranges(lo, hi, origin, size, shape):
-    """First and last grid cell of each box (clipped to the grid) and the number of pairs."""
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _cells(lo, hi, origin, size, span):
+    """Grid shape and each box's first and last cell (i0, i1) for cells of side ``size``."""
+    shape = np.empty(2, dtype=np.int64)
+    for c in range(2):
+        shape[c] = max(np.int64(np.ceil(span[c] / size)), 1)
     m = lo.shape[0]
     i0 = np.empty((m, 2), dtype=np.int64)
     i1 = np.empty((m, 2), dtype=np.int64)
-    pairs = 0
+    total = 0
     for t in range(m):
-        for axis in range(2):
-            top = shape[axis] - 1
-            first = np.int64((lo[t, axis] - origin[axis]) / size)
-            last = np.int64((hi[t, axis] - origin[axis]) / size)
-            i0[t, axis] = min(max(first, 0), top)
-            i1[t, axis] = min(max(last, 0), top)
-        pairs += (i1[t, 0] - i0[t, 0] + 1) * (i1[t, 1] - i0[t, 1] + 1)
-    return i0, i1, pairs
+        for c in range(2):
+            i0[t, c] = min(max(np.int64((lo[t, c] - origin[c]) / size), 0), shape[c] - 1)
+            i1[t, c] = min(max(np.int64((hi[t, c] - origin[c]) / size), 0), shape[c] - 1)
+        total += (i1[t, 0] - i0[t, 0] + 1) * (i1[t, 1] - i0[t, 1] + 1)
+    return shape, i0, i1, total
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _grid(lo, hi):
+    """Uniform grid over the projected triangles' boxes: cell size, origin, shape, CSR."""
+    m = lo.shape[0]
+    origin = np.empty(2)
+    span = np.empty(2)
+    side = np.empty((m, 2))
+    for c in range(2):
+        origin[c] = lo[:, c].min()
+        span[c] = max(hi[:, c].max() - origin[c], 1e-300)
+        for t in range(m):
+            side[t, c] = max(hi[t, c] - lo[t, c], 0.0)
+    # Cell size near the typical triangle size: about one cell per face over the area,
+    # never smaller than the median bounding-box side (long slivers would flood the grid).
+    size = np.sqrt(span[0] * span[1] / max(m, 1))
+    median_side = max(np.median(side[:, 0]), np.median(side[:, 1]))
+    size = max(size, median_side, span.max() / 4096.0)
+    shape, i0, i1, total = _cells(lo, hi, origin, size, span)
+    while total > _MAX_PAIRS_PER_FACE * m and size < span.max():
+        # A few huge boxes (triangles seen edge-on, long fans): coarsen the grid.
+        size *= 2.0
+        shape, i0, i1, total = _cells(lo, hi, origin, size, span)
+    cell_tris, cell_start, cell_count = _fill_cells(i0, i1, shape[0], shape[1])
+    return size, origin, shape, cell_tris, cell_start, cell_count
 
 
 @numba.njit(cache=True, nogil=True)
@@ -220,21 +243,20 @@ class ParallelRays:
         e1, e2 = projection_basis(d)
         self.basis = np.stack([e1, e2], axis=1)  # (3, 2)
         self.direction = d
-        self.scale = float(np.ptp(verts, axis=0).max()) if len(verts) else 1.0
+        self.scale = _size(verts) if len(verts) else 1.0
         self.scale = self.scale or 1.0
         self.empty = True
         if len(tris) == 0:
             return
         uv = verts @ self.basis
         depth = verts @ d
-        keep, self.table, lo, hi = _triangles(uv, depth, tris,
-                                              1e-14 * self.scale * self.scale)
-        if len(keep) == 0:
+        self.tri_index, self.table, lo, hi = _triangles(uv, depth, tris,
+                                                         1e-14 * self.scale * self.scale)
+        if len(self.tri_index) == 0:
             return
         self.empty = False
-        self.tri_index = keep
         (self.size, self.origin, self.shape, self.cell_tris, self.cell_start,
-         self.cell_count) = _grid(lo, hi, len(keep))
+         self.cell_count) = _grid(lo, hi)
 
     def occluded(self, points, *, self_faces=None):
         """Return which points are hidden: the ray from each point along the direction hits a face.
