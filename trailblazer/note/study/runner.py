@@ -10,7 +10,12 @@ fixed order and integrates each batch with :func:`trailblazer.note.study.batch.r
   :data:`SCHEDULER_ENV`), on that cluster through ``dask.distributed``.
 - **Deterministic**: the batches depend only on the points and the settings, never on the
   number of workers or the executor, and a fixed-step run does not depend on its neighbours;
-  so 1 and 2 workers and a Dask cluster give identical numbers.
+  so 1 and 2 workers and a Dask cluster give identical motion numbers. The afterbody numbers
+  come from the panel method, whose sums are BLAS matrix-vector products, and those depend
+  in their last bits on BLAS's thread count: joblib's workers run single-threaded BLAS,
+  ``workers=1`` runs in the calling process with its own thread count. Most numbers then
+  differ in the ninth digit; a search for a flat maximum (model 2's angle of CN max with
+  the cone reading and lip radius 0.7) moves by 0.002 deg.
 - **Resumable**: each finished batch is written to ``<cache_dir>/<hash>.json``, the hash
   (SHA-256) being that of its runs' inputs; an interrupted study skips them when restarted.
 - **Progress**: a tqdm bar counts runs, with rate and time left.
