@@ -86,3 +86,23 @@ def test_atmosphere_errors_name_the_value():
     with pytest.raises(ValueError, match="atmosphere model"):
         atmosphere_by_name("mars")
     assert Vacuum()(1e5).density_kg_m3 == 0.0
+
+
+def test_height_from_ecef_is_geodetic_height_bit_for_bit():
+    """The equations of motion's altitude (no latitude or longitude on a sphere) is the
+    third output of geodetic_from_ecef, the same double, on a sphere and on WGS-84."""
+    from trailblazer.motion.planet import (
+        SPHERICAL_TN_D641,
+        WGS84_J2,
+        geodetic_from_ecef,
+        height_from_ecef,
+    )
+
+    rng = np.random.default_rng(3)
+    for planet in (SPHERICAL_TN_D641, WGS84_J2):
+        a = planet.equatorial_radius_m
+        for r in rng.normal(size=(200, 3)) * a * rng.uniform(0.99, 1.2, size=(200, 1)):
+            point = (float(r[0]), float(r[1]), float(r[2]))
+            assert height_from_ecef(planet, point) == float(geodetic_from_ecef(planet, point)[2])
+        assert height_from_ecef(planet, (0.0, 0.0, a + 1.0)) == pytest.approx(
+            1.0 if planet.flattening == 0.0 else a + 1.0 - planet.polar_radius_m, abs=1e-6)

@@ -206,6 +206,13 @@ def _trace(x, y, z, ex, ez, eps, table, ray, cand_ray, cand_surf, cand_z, cand_x
     return False, n_cand
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def _candidates(size):
+    """Empty buffers for up to ``size`` sphere hits: ray, surface, z and x - x_c."""
+    return (np.empty(size, dtype=np.int64), np.empty(size, dtype=np.int64), np.empty(size),
+            np.empty(size))
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _hit_kernel(px, py, pz, dx, dz, eps, table, n_sphere):
     """Upstream rays p + t d, d = (dx, 0, dz) unit, against the outline's surfaces.
@@ -219,10 +226,7 @@ def _hit_kernel(px, py, pz, dx, dz, eps, table, n_sphere):
     """
     n = px.shape[0]
     hidden = np.zeros(n, dtype=np.bool_)
-    cand_ray = np.empty(2 * n * n_sphere, dtype=np.int64)
-    cand_surf = np.empty(2 * n * n_sphere, dtype=np.int64)
-    cand_z = np.empty(2 * n * n_sphere)
-    cand_x = np.empty(2 * n * n_sphere)
+    cand_ray, cand_surf, cand_z, cand_x = _candidates(2 * n * n_sphere)
     n_cand = 0
     for i in range(n):
         hidden[i], n_cand = _trace(px[i], py[i], pz[i], dx[i], dz[i], eps, table, i,
@@ -244,11 +248,7 @@ def _sample_kernel(x, r, nx, nr, ca, sa, sin_grid, cos_grid, eps, table, n_spher
     """
     k, n_phi, n_surf = x.shape[0], sin_grid.shape[0], table.shape[0]
     lit = np.zeros((k, n_phi), dtype=np.bool_)
-    size = 2 * k * n_phi * n_sphere
-    cand_ray = np.empty(size, dtype=np.int64)
-    cand_surf = np.empty(size, dtype=np.int64)
-    cand_z = np.empty(size)
-    cand_x = np.empty(size)
+    cand_ray, cand_surf, cand_z, cand_x = _candidates(2 * k * n_phi * n_sphere)
     n_cand = 0
     reach = np.empty(n_surf, dtype=np.bool_)
     # plane: t of the crossing; cone: w, a, m ex w, w^2; sphere: qx, qx ex, qx^2
@@ -326,10 +326,7 @@ def _point_kernel(x, r, nx, nr, ca, sa, sin_phi, cos_phi, eps, table, n_sphere):
     of the facing points as in :func:`_hit_kernel`."""
     n = x.shape[0]
     lit = np.zeros(n, dtype=np.bool_)
-    cand_ray = np.empty(2 * n * n_sphere, dtype=np.int64)
-    cand_surf = np.empty(2 * n * n_sphere, dtype=np.int64)
-    cand_z = np.empty(2 * n * n_sphere)
-    cand_x = np.empty(2 * n * n_sphere)
+    cand_ray, cand_surf, cand_z, cand_x = _candidates(2 * n * n_sphere)
     n_cand = 0
     for i in range(n):
         s = sin_phi[i]

@@ -30,6 +30,7 @@ from trailblazer.motion.planet import (
     ecef_from_geodetic,
     geodetic_from_ecef,
     gravity_acceleration,
+    height_from_ecef,
 )
 from trailblazer.motion.rigidbody import MassProperties
 from trailblazer.validate import check_finite, check_greater, check_range
@@ -308,11 +309,7 @@ def _altitude(planet, time_s, r_eci):
     angle = planet.rotation_rate_rad_s * time_s
     c, s = math.cos(angle), math.sin(angle)
     r_ecef = (c * r_eci[0] + s * r_eci[1], -s * r_eci[0] + c * r_eci[1], r_eci[2])
-    if planet.flattening == 0.0:
-        # geodetic_from_ecef's height on a sphere, without its latitude and longitude
-        p = np.hypot(r_ecef[0], r_ecef[1])
-        return float(np.sqrt(p * p + r_ecef[2] * r_ecef[2]) - planet.equatorial_radius_m)
-    return float(geodetic_from_ecef(planet, r_ecef)[2])
+    return height_from_ecef(planet, r_ecef)
 
 
 def air_relative(planet, time_s, y, wind=None):

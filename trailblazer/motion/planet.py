@@ -41,6 +41,7 @@ __all__ = [
     "PLANETS",
     "gravity_acceleration",
     "geodetic_from_ecef",
+    "height_from_ecef",
     "ecef_from_geodetic",
     "dcm_ned_to_ecef",
     "dcm_eci_to_ecef",
@@ -156,6 +157,22 @@ def gravity_acceleration(planet: Planet, r):
     return np.array([fxy * x, fxy * y, k * z * (1.0 + c * (3.0 - zz))])
 
 
+def _sphere_height(p, z, radius):
+    """Height above a sphere of the point at distance ``p`` from the axis and height ``z``."""
+    return np.sqrt(p * p + z * z) - radius
+
+
+def height_from_ecef(planet: Planet, r) -> float:
+    """Height above the ellipsoid (m) of one ECEF position ``r`` (3 numbers, m).
+
+    The third output of :func:`geodetic_from_ecef`, the same number; on a sphere without
+    computing the latitude and longitude the equations of motion do not need.
+    """
+    if planet.flattening == 0.0:
+        return float(_sphere_height(np.hypot(r[0], r[1]), r[2], planet.equatorial_radius_m))
+    return float(geodetic_from_ecef(planet, r)[2])
+
+
 def geodetic_from_ecef(planet: Planet, r):
     """Geodetic latitude (rad), longitude (rad) and height above the ellipsoid (m).
 
@@ -169,7 +186,7 @@ def geodetic_from_ecef(planet: Planet, r):
     p = np.hypot(x, y)
     a = planet.equatorial_radius_m
     if planet.flattening == 0.0:
-        return np.arctan2(z, p), lon, np.sqrt(p * p + z * z) - a
+        return np.arctan2(z, p), lon, _sphere_height(p, z, a)
     b = planet.polar_radius_m
     e2 = planet.eccentricity_squared
     ep2 = (a * a - b * b) / (b * b)

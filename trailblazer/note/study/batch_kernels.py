@@ -45,19 +45,30 @@ def _dcm(q0, q1, q2, q3):
 
 
 @numba.njit(cache=True, inline="always")
-def _air(altitude, atmosphere):
-    """Temperature, ln(density) and speed of sound at ``altitude`` (the tables' lerp)."""
-    h0, dh, n, offset_k, temperature, ln_density, sound = atmosphere
+def _air(altitude, atmosphere, j):
+    """Temperature, ln(density) and speed of sound of trajectory ``j`` (the tables' lerp)."""
+    h0, dh, n, offsets, temperature, ln_density, sound = atmosphere
     xa = (altitude - h0) / dh
     if not (xa == xa):
         return math.nan, math.nan, math.nan
     x = _clamp(xa, 0.0, n - 1.0)
     i0 = min(np.int64(x), n - 2)
     w = x - i0
-    i = offset_k + i0
+    i = offsets[j] + i0
     return (temperature[i] + w * (temperature[i + 1] - temperature[i]),
             ln_density[i] + w * (ln_density[i + 1] - ln_density[i]),
             sound[i] + w * (sound[i + 1] - sound[i]))
+
+
+@numba.njit(cache=True, inline="always")
+def _terms(y, j, radius, atmosphere):
+    """Altitude, the velocity in non-rolling axes (u, v, w), T, ln(rho) and a of run ``j``."""
+    rx, ry, rz, vx, vy, vz = y[0, j], y[1, j], y[2, j], y[3, j], y[4, j], y[5, j]
+    c = _dcm(y[6, j], y[7, j], y[8, j], y[9, j])
+    altitude = math.sqrt(rx * rx + ry * ry + rz * rz) - radius
+    t, ln_rho, a = _air(altitude, atmosphere, j)
+    return (altitude, c[0] * vx + c[3] * vy + c[6] * vz, c[1] * vx + c[4] * vy + c[7] * vz,
+            c[2] * vx + c[5] * vy + c[8] * vz, t, ln_rho, a)
 
 
 @numba.njit(cache=True)
@@ -65,19 +76,11 @@ def flight_terms(y, radius, atmosphere):
     """Altitude, speed, the velocity in non-rolling axes (u, v, w), T, ln(rho) and a."""
     k = y.shape[1]
     out = np.empty((8, k))
-    offsets = atmosphere[3]
     for j in range(k):
-        rx, ry, rz, vx, vy, vz = y[0, j], y[1, j], y[2, j], y[3, j], y[4, j], y[5, j]
-        c = _dcm(y[6, j], y[7, j], y[8, j], y[9, j])
-        altitude = math.sqrt(rx * rx + ry * ry + rz * rz) - radius
-        t, ln_rho, a = _air(altitude, (atmosphere[0], atmosphere[1], atmosphere[2],
-                                       offsets[j], atmosphere[4], atmosphere[5],
-                                       atmosphere[6]))
-        out[0, j] = altitude
-        out[1, j] = math.sqrt(vx * vx + vy * vy + vz * vz)
-        out[2, j] = c[0] * vx + c[3] * vy + c[6] * vz
-        out[3, j] = c[1] * vx + c[4] * vy + c[7] * vz
-        out[4, j] = c[2] * vx + c[5] * vy + c[8] * vz
+        altitude, u, v, w, t, ln_rho, a = _terms(y, j, radius, atmosphere)
+        vx, vy, vz = y[3, j], y[4, j], y[5, j]
+        out[0, j], out[1, j] = altitude, math.sqrt(vx * vx + vy * vy + vz * vz)
+        out[2, j], out[3, j], out[4, j] = u, v, w
         out[5, j], out[6, j], out[7, j] = t, ln_rho, a
     return out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7]
 
@@ -87,18 +90,9 @@ def rhs_terms(y, radius, atmosphere):
     """The velocity in non-rolling axes (u, v, w), ln(density) and speed of sound."""
     k = y.shape[1]
     out = np.empty((5, k))
-    offsets = atmosphere[3]
     for j in range(k):
-        rx, ry, rz, vx, vy, vz = y[0, j], y[1, j], y[2, j], y[3, j], y[4, j], y[5, j]
-        c = _dcm(y[6, j], y[7, j], y[8, j], y[9, j])
-        rn = math.sqrt(rx * rx + ry * ry + rz * rz)
-        _, ln_rho, a = _air(rn - radius, (atmosphere[0], atmosphere[1], atmosphere[2],
-                                          offsets[j], atmosphere[4], atmosphere[5],
-                                          atmosphere[6]))
-        out[0, j] = c[0] * vx + c[3] * vy + c[6] * vz
-        out[1, j] = c[1] * vx + c[4] * vy + c[7] * vz
-        out[2, j] = c[2] * vx + c[5] * vy + c[8] * vz
-        out[3, j], out[4, j] = ln_rho, a
+        _, out[0, j], out[1, j], out[2, j], _, out[3, j], out[4, j] = _terms(
+            y, j, radius, atmosphere)
     return out[0], out[1], out[2], out[3], out[4]
 
 
