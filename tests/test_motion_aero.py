@@ -83,7 +83,9 @@ def test_scalar_table_interpolation_is_numpys_bit_for_bit():
     from trailblazer.motion.aero import _interp_rows
 
     def check(x, xp, rows):
-        ours = _interp_rows(x, list(xp), [list(r) for r in rows])
+        # Python floats, as AxisymmetricTableAero passes them (tolist of its tables)
+        ours = _interp_rows(float(x), np.asarray(xp, dtype=float).tolist(),
+                            [np.asarray(r, dtype=float).tolist() for r in rows])
         ref = [float(np.interp(x, xp, r)) for r in rows]
         assert np.array(ours).tobytes() == np.array(ref).tobytes(), (x, ours, ref)
 
