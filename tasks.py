@@ -29,9 +29,9 @@ PYTHON = VENV / "bin" / "python"
 STAMP = VENV / ".trailblazer-installed"
 
 
-def _run(command: list[str]) -> int:
+def _run(command: list[str], env: dict | None = None) -> int:
     print("+", " ".join(str(c) for c in command), flush=True)
-    return subprocess.run(command, cwd=ROOT).returncode
+    return subprocess.run(command, cwd=ROOT, env=env).returncode
 
 
 def _fingerprint() -> str:
@@ -114,17 +114,24 @@ def pdf(argv: list[str]) -> int:
                  str(PDF)])
 
 
+# BLAS on one thread, as in the build's kernels (trailblazer.publish.pipeline.KERNEL_ENV):
+# the panel method's last digits depend on BLAS's thread count
+KERNEL_ENV = {"OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
+
+
 def lab(argv: list[str]) -> int:
     """JupyterLab from the project's environment, opened on notebooks/.
 
-    Listens on 127.0.0.1 only. The notebooks are committed without outputs: clear them
-    (Edit > Clear Outputs of All Cells) before committing a notebook you ran.
+    Listens on 127.0.0.1 only. Its kernels run BLAS on one thread, as the build's do, so a
+    notebook gives the book's numbers to the last digit. The notebooks are committed without
+    outputs: clear them (Edit > Clear Outputs of All Cells) before committing a notebook you
+    ran.
     """
     command = [str(VENV / "bin" / "jupyter"), "lab", f"--notebook-dir={ROOT / 'notebooks'}",
                "--ip=127.0.0.1"]
     if os.geteuid() == 0:
         command.append("--allow-root")  # JupyterLab refuses to start as root without it
-    return _run([*command, *argv])
+    return _run([*command, *argv], env=dict(os.environ, **KERNEL_ENV))
 
 
 def main(argv: list[str]) -> int:

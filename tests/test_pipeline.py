@@ -8,7 +8,7 @@ import shutil
 import nbformat
 from conftest import ROOT, run_build
 
-from trailblazer.publish.pipeline import expected_seconds, longest_first
+from trailblazer.publish.pipeline import KERNEL_ENV, expected_seconds, longest_first
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 
@@ -61,6 +61,25 @@ def test_broken_notebook_fails_the_build_and_is_named(tmp_path):
     assert "01_cpmax.ipynb" in result.stderr
     assert "RuntimeError" in result.stderr and "deliberately broken" in result.stderr
     assert not (build_dir / "html" / "index.html").exists(), "half-built book left behind"
+
+
+def test_kernels_run_single_threaded_blas_whatever_the_caller_set(tmp_path, monkeypatch):
+    # the panel method's last digits depend on BLAS's thread count (pipeline.KERNEL_ENV)
+    assert KERNEL_ENV == {"OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+                          "OMP_NUM_THREADS": "1"}
+    tasks = (ROOT / "tasks.py").read_text()
+    assert f"KERNEL_ENV = {KERNEL_ENV!r}".replace("'", '"') in tasks, "tasks.py lab differs"
+    notebooks = tmp_path / "notebooks"
+    notebooks.mkdir()
+    nb = nbformat.read(ROOT / "notebooks" / "01_cpmax.ipynb", as_version=4)
+    nb.cells.insert(3, nbformat.v4.new_code_cell(
+        "import os\n"
+        f"seen = {{k: os.environ.get(k) for k in {sorted(KERNEL_ENV)!r}}}\n"
+        f"assert seen == {KERNEL_ENV!r}, seen"))
+    nbformat.write(nb, notebooks / "01_cpmax.ipynb")
+    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "7")   # the build overrides a caller's setting
+    result = run_build(tmp_path / "build", "--no-book", notebook_dir=notebooks)
+    assert result.returncode == 0, result.stderr[-3000:]
 
 
 def test_fast_build_is_deterministic(fast_build, tmp_path):

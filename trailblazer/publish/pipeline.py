@@ -18,6 +18,9 @@ of a failed run is kept in ``build/failed/`` to read the error), and as soon as 
 notebook runs the previous book is removed, so ``build/html`` exists only when it was built
 from the current executed notebooks. SIGINT, SIGTERM and SIGHUP end every worker and
 kernel the build started and raise :class:`BuildInterrupted`.
+
+Every kernel runs with :data:`KERNEL_ENV`: BLAS on one thread, so that the results do not
+depend on the number of cores of the machine that builds them.
 """
 
 from __future__ import annotations
@@ -41,10 +44,19 @@ from trailblazer.publish import stamps
 from trailblazer.publish.export import git_commit, repo_root
 from trailblazer.publish.parameters import ParameterError, parse_value, resolve_parameters
 
-__all__ = ["BuildError", "BuildInterrupted", "NotebookRun", "execute_notebooks", "select_notebooks",
-           "build_book", "build"]
+__all__ = ["BuildError", "BuildInterrupted", "KERNEL_ENV", "NotebookRun", "execute_notebooks",
+           "select_notebooks", "build_book", "build"]
 
 PACKAGE_DIR = Path(trailblazer.__file__).resolve().parent
+#: Environment every notebook kernel gets: BLAS (OpenBLAS, MKL or an OpenMP build) on one
+#: thread. The panel method's sums are BLAS matrix-vector products whose last bits depend on
+#: the thread count, and OpenBLAS starts one thread per core: without this a machine with
+#: more cores builds other last digits (seen in Figs. 5-7's CSVs and notebook 07b's
+#: convergence numbers, at 1e-11 relative), the study's ``workers=1`` differs from its
+#: single-threaded joblib workers, and two kernels sharing two cores spend time spinning in
+#: each other's BLAS threads. ``tasks.py lab`` sets the same for JupyterLab, so a notebook
+#: run there gives the book's numbers.
+KERNEL_ENV = {"OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
 _BOOK_FILES = ("book_src", "jb", "html", "book.log", "book.inputs.json")
 
 
@@ -222,7 +234,7 @@ class _Runner:
                 "env": dict(self.env, TRAILBLAZER_OUTPUT_LOG=str(paths["outputs_log"])),
                 "result": str(paths["result"]), "parent_pid": os.getpid()}
         paths["spec"].write_text(json.dumps(spec))
-        env = dict(os.environ, PYTHONPATH=self.pythonpath)
+        env = dict(os.environ, PYTHONPATH=self.pythonpath, **KERNEL_ENV)
         with paths["log"].open("w") as log:
             job.process = subprocess.Popen(
                 [sys.executable, "-m", "trailblazer.publish.worker", str(paths["spec"])],

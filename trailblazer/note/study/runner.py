@@ -15,7 +15,9 @@ fixed order and integrates each batch with :func:`trailblazer.note.study.batch.r
   in their last bits on BLAS's thread count: joblib's workers run single-threaded BLAS,
   ``workers=1`` runs in the calling process with its own thread count. Most numbers then
   differ in the ninth digit; a search for a flat maximum (model 2's angle of CN max with
-  the cone reading and lip radius 0.7) moves by 0.002 deg.
+  the cone reading and lip radius 0.7) moves by 0.002 deg. The build's kernels run BLAS on
+  one thread (``trailblazer.publish.pipeline.KERNEL_ENV``), so in the book 1 and 2 workers
+  agree as well.
 - **Resumable**: each finished batch is written to ``<cache_dir>/<hash>.json``, the hash
   (SHA-256) being that of its runs' inputs; an interrupted study skips them when restarted.
 - **Progress**: a tqdm bar counts runs, with rate and time left.
