@@ -87,6 +87,8 @@ def git_commit() -> str:
 
 #: Salt of the ids matplotlib writes into SVG files (``svg.hashsalt``); fixed for stable bytes.
 SVG_HASH_SALT = "trailblazer"
+#: Resolution of the exported PNG figures, dots per inch.
+PNG_DPI = 150
 
 
 def record_outputs(paths) -> None:
@@ -161,16 +163,21 @@ def save_figure(fig, figure_id: str, data, *, notebook: str, caption: str,
     # Fixed metadata and a fixed salt for the SVG's clip-path and marker ids (random by
     # default) keep the files byte-stable between builds.
     with matplotlib.rc_context({"svg.hashsalt": SVG_HASH_SALT}):
-        fig.savefig(png, dpi=150, bbox_inches="tight", metadata={"Software": None})
+        fig.savefig(png, dpi=PNG_DPI, bbox_inches="tight", metadata={"Software": None})
         fig.savefig(files[1], bbox_inches="tight", metadata={"Date": None, "Creator": None})
     data.to_csv(files[2], index=False, float_format="%.10g")
     if columns is not None:
         files[3].write_text(json.dumps(dict(columns), indent=2, sort_keys=True) + "\n")
     if show:
         import matplotlib.pyplot as plt
-        from IPython.display import Markdown, display
+        from IPython.display import Image, Markdown, display
 
-        display(fig)
+        # the PNG just written, not a third rendering of the figure by the inline backend
+        # (as long as the PNG takes): shown at the width the inline backend would give it
+        data_png = png.read_bytes()
+        width_px = int.from_bytes(data_png[16:20], "big")   # IHDR width
+        display(Image(data=data_png, format="png",
+                      width=round(width_px * fig.get_dpi() / PNG_DPI)))
         plt.close(fig)
         display(Markdown(figure_caption(figure_id, caption, notebook)))
 
