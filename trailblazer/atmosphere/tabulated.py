@@ -34,6 +34,7 @@ __all__ = [
     "Vacuum",
     "Exponential",
     "ambient",
+    "ambient_density_and_sound",
     "atmosphere_by_name",
 ]
 
@@ -82,8 +83,8 @@ class TabulatedAtmosphere:
         self._lnp = np.log(np.asarray(pressure_Pa, dtype=float)).tolist()
         self._lnr = np.log(np.asarray(density_kg_m3, dtype=float)).tolist()
 
-    def __call__(self, altitude_m) -> AmbientState:
-        """State at ``altitude_m`` (m); raises ValueError outside ``altitude_range_m``."""
+    def _cell(self, altitude_m):
+        """Grid interval i and weight w of ``altitude_m``; ValueError outside the range."""
         h = float(altitude_m)
         lo, hi = self.altitude_range_m
         if not (lo <= h <= hi):
@@ -93,7 +94,11 @@ class TabulatedAtmosphere:
             )
         x = (h - self._h0) / self._dh
         i = min(int(x), self._n - 2)
-        w = x - i
+        return i, x - i
+
+    def __call__(self, altitude_m) -> AmbientState:
+        """State at ``altitude_m`` (m); raises ValueError outside ``altitude_range_m``."""
+        i, w = self._cell(altitude_m)
         t, a, lnp, lnr = self._t, self._a, self._lnp, self._lnr
         return AmbientState(
             t[i] + w * (t[i + 1] - t[i]),
@@ -101,6 +106,16 @@ class TabulatedAtmosphere:
             math.exp(lnr[i] + w * (lnr[i + 1] - lnr[i])),
             a[i] + w * (a[i + 1] - a[i]),
         )
+
+    def density_and_sound(self, altitude_m):
+        """Density (kg/m^3) and speed of sound (m/s) of ``self(altitude_m)``, the same floats.
+
+        What the equations of motion need, without the temperature, the pressure and the
+        :class:`AmbientState`.
+        """
+        i, w = self._cell(altitude_m)
+        lnr, a = self._lnr, self._a
+        return math.exp(lnr[i] + w * (lnr[i + 1] - lnr[i])), a[i] + w * (a[i + 1] - a[i])
 
 
 class US1976(TabulatedAtmosphere):
@@ -237,12 +252,31 @@ def ambient(atmosphere, altitude_m) -> AmbientState:
     starts at or below 0 m, and above its top. Everywhere else this is
     ``atmosphere(altitude_m)`` with its own range check.
     """
+    return atmosphere(_held_altitude(atmosphere, altitude_m))
+
+
+def _held_altitude(atmosphere, altitude_m):
+    """The altitude :func:`ambient` evaluates ``atmosphere`` at (held at the range's ends)."""
     low, high = getattr(atmosphere, "altitude_range_m", (-math.inf, math.inf))
     if altitude_m < low and altitude_m < 0.0 and low <= 0.0:
         altitude_m = low
     elif altitude_m > high:
         altitude_m = high
-    return atmosphere(altitude_m)
+    return altitude_m
+
+
+def ambient_density_and_sound(atmosphere, altitude_m):
+    """Density (kg/m^3) and speed of sound (m/s) of :func:`ambient`, as two floats.
+
+    The same numbers and the same errors; a :class:`TabulatedAtmosphere` (whose call is not
+    overridden) gives them without building the whole state
+    (:meth:`TabulatedAtmosphere.density_and_sound`).
+    """
+    altitude_m = _held_altitude(atmosphere, altitude_m)
+    if type(atmosphere).__call__ is TabulatedAtmosphere.__call__:
+        return atmosphere.density_and_sound(altitude_m)
+    air = atmosphere(altitude_m)
+    return air.density_kg_m3, air.speed_of_sound_m_s
 
 
 def atmosphere_by_name(name: str):

@@ -82,13 +82,21 @@ class RateDamping:
 
     def forces_and_moments(self, velocity_air_body, omega_air_body, air):
         u, v, w = velocity_air_body
-        speed = math.sqrt(u * u + v * v + w * w)
-        k = 0.25 * air.density_kg_m3 * speed * self.reference_area_m2
         p, q, r = omega_air_body
+        return np.zeros(3), np.array(self.moment_components(u, v, w, p, q, r,
+                                                            air.density_kg_m3))
+
+    def moment_components(self, u, v, w, p, q, r, density_kg_m3):
+        """The moment of :meth:`forces_and_moments` as three numbers (same operations)."""
+        speed = math.sqrt(u * u + v * v + w * w)
+        k = 0.25 * density_kg_m3 * speed * self.reference_area_m2
         b2, c2 = self.span_m ** 2, self.chord_m ** 2
-        moment = np.array([k * b2 * self.clp_per_rad * p, k * c2 * self.cmq_per_rad * q,
-                           k * b2 * self.cnr_per_rad * r])
-        return np.zeros(3), moment
+        return (k * b2 * self.clp_per_rad * p, k * c2 * self.cmq_per_rad * q,
+                k * b2 * self.cnr_per_rad * r)
+
+    def loads(self, u, v, w, p, q, r, density_kg_m3, speed_of_sound_m_s):
+        """:meth:`forces_and_moments` of floats as six floats (force, then moment)."""
+        return (0.0, 0.0, 0.0) + self.moment_components(u, v, w, p, q, r, density_kg_m3)
 
 
 @dataclass(frozen=True)
@@ -156,9 +164,24 @@ class Drag:
             moment = self.damping.forces_and_moments(velocity_air_body, omega_air_body, air)[1]
         if speed == 0.0:
             return np.zeros(3), moment
-        cd = self.drag_coefficient(speed / air.speed_of_sound_m_s)
-        k = -0.5 * air.density_kg_m3 * speed * self.reference_area_m2 * cd
-        return np.array([k * u, k * v, k * w]), moment
+        return np.array(self._force(u, v, w, speed, air.density_kg_m3,
+                                    air.speed_of_sound_m_s)), moment
+
+    def _force(self, u, v, w, speed, density_kg_m3, speed_of_sound_m_s):
+        cd = self.drag_coefficient(speed / speed_of_sound_m_s)
+        k = -0.5 * density_kg_m3 * speed * self.reference_area_m2 * cd
+        return k * u, k * v, k * w
+
+    def loads(self, u, v, w, p, q, r, density_kg_m3, speed_of_sound_m_s):
+        """:meth:`forces_and_moments` of floats as six floats (force, then moment)."""
+        speed = math.sqrt(u * u + v * v + w * w)
+        if self.damping is None:
+            moment = (0.0, 0.0, 0.0)
+        else:
+            moment = self.damping.moment_components(u, v, w, p, q, r, density_kg_m3)
+        if speed == 0.0:
+            return (0.0, 0.0, 0.0) + moment
+        return self._force(u, v, w, speed, density_kg_m3, speed_of_sound_m_s) + moment
 
 
 def _interp_rows(x, xp, rows):
@@ -269,7 +292,7 @@ class AxisymmetricTableAero:
     def coefficients(self, alpha_deg, mach=None):
         """CA, CN, x_cp/d at total angle ``alpha_deg`` (deg) and ``mach`` (2-D tables only)."""
         a = float(alpha_deg)
-        if a > self._alpha[-1] + 1e-9:
+        if a > self._alpha_list[-1] + 1e-9:
             raise ValueError(
                 f"total angle of attack {a:.3f} deg is above the aerodynamic table "
                 f"(max {self._alpha[-1]:.1f} deg)"
@@ -289,14 +312,20 @@ class AxisymmetricTableAero:
 
     def forces_and_moments(self, velocity_air_body, omega_air_body, air):
         u, v, w = velocity_air_body
+        p, q, r = omega_air_body
+        loads = self.loads(u, v, w, p, q, r, air.density_kg_m3, air.speed_of_sound_m_s)
+        return np.array(loads[:3]), np.array(loads[3:])
+
+    def loads(self, u, v, w, p, q, r, density_kg_m3, speed_of_sound_m_s):
+        """:meth:`forces_and_moments` of floats as six floats (force, then moment)."""
         cross = math.hypot(v, w)
         speed = math.sqrt(u * u + cross * cross)
         if speed == 0.0:
-            return np.zeros(3), np.zeros(3)
+            return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         alpha_deg = math.degrees(math.atan2(cross, u))
-        mach = speed / air.speed_of_sound_m_s
+        mach = speed / speed_of_sound_m_s
         ca, cn, xcp = self.coefficients(alpha_deg, mach)
-        qs = 0.5 * air.density_kg_m3 * speed * speed * self.reference_area_m2
+        qs = 0.5 * density_kg_m3 * speed * speed * self.reference_area_m2
         if cross > 0.0:
             fy, fz = -qs * cn * v / cross, -qs * cn * w / cross
         else:
@@ -304,7 +333,5 @@ class AxisymmetricTableAero:
         arm = (self.xcg_over_diameter - xcp) * self.diameter_m   # c.p. position along +x from c.g.
         length = self.reference_length_m
         damping = qs * length * self.cmq_per_rad * length / (2.0 * speed)
-        _, q, r = omega_air_body
         # moment of a force (fx, fy, fz) at (arm, 0, 0): (0, -arm fz, arm fy)
-        moment = np.array([0.0, -arm * fz + damping * q, arm * fy + damping * r])
-        return np.array([-qs * ca, fy, fz]), moment
+        return -qs * ca, fy, fz, 0.0, -arm * fz + damping * q, arm * fy + damping * r

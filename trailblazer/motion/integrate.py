@@ -20,9 +20,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from trailblazer.atmosphere.tabulated import Vacuum, ambient
+from trailblazer.atmosphere.tabulated import Vacuum, ambient, ambient_density_and_sound
 from trailblazer.motion import rigidbody
-from trailblazer.motion.aero import NoAero
+from trailblazer.motion.aero import AxisymmetricTableAero, Drag, NoAero, RateDamping
 from trailblazer.motion.planet import (
     WGS84_J2,
     Planet,
@@ -30,6 +30,7 @@ from trailblazer.motion.planet import (
     ecef_from_geodetic,
     geodetic_from_ecef,
     gravity_acceleration,
+    gravity_components,
     height_from_ecef,
 )
 from trailblazer.motion.rigidbody import MassProperties
@@ -305,11 +306,46 @@ def initial_state_vector(planet: Planet, initial: InitialState):
 
 
 def _altitude(planet, time_s, r_eci):
-    """Height above the ellipsoid of an ECI position at ``time_s``, m."""
+    """Height above the ellipsoid of an ECI position at ``time_s``, m.
+
+    ``r_eci`` holds three numbers (a list of floats is the fastest).
+    """
     angle = planet.rotation_rate_rad_s * time_s
     c, s = math.cos(angle), math.sin(angle)
     r_ecef = (c * r_eci[0] + s * r_eci[1], -s * r_eci[0] + c * r_eci[1], r_eci[2])
     return height_from_ecef(planet, r_ecef)
+
+
+def _air_relative(planet, time_s, y, state, wind):
+    """:func:`air_relative` in floats: the same operations, the matrix products NumPy's.
+
+    ``state`` is ``y.tolist()``. Returns ``(u, v, w)`` and ``(p, q, r)`` of the air-relative
+    velocity and angular velocity in body axes (floats), the body DCM ``c_bi`` (array) and
+    the altitude (m). The 3x3 products stay ``c_bi.T @ v`` of NumPy (BLAS fuses their
+    multiply-adds, which Python floats cannot).
+    """
+    rx, ry, rz, vx, vy, vz = state[0:6]
+    try:
+        c = rigidbody.dcm_elements(y[6:10])
+    except ZeroDivisionError:   # a zero quaternion: NumPy's NaN, as dcm_from_quaternion
+        c = rigidbody.dcm_from_quaternion(y[6:10]).ravel().tolist()
+    c_bi = np.array(c).reshape(3, 3)
+    we = planet.rotation_rate_rad_s
+    omega_air_body = (state[10] - we * c[6], state[11] - we * c[7],
+                      state[12] - we * c[8])                          # w - C^T (0, 0, we)
+    if wind is None:
+        v_air = np.array([vx + we * ry, vy - we * rx, vz])           # v - omega_e x r
+        altitude = _altitude(planet, time_s, state)
+        return (c_bi.T @ v_air).tolist(), omega_air_body, c_bi, altitude
+    v_air = np.array([vx + we * ry, vy - we * rx, vz])
+    angle = we * time_s
+    cs, sn = math.cos(angle), math.sin(angle)
+    r_ecef = (cs * rx + sn * ry, -sn * rx + cs * ry, rz)
+    lat, lon, altitude = (float(x) for x in geodetic_from_ecef(planet, r_ecef))
+    w_ecef = dcm_ned_to_ecef(lat, lon) @ np.asarray(wind(altitude), dtype=float)
+    v_air = v_air - np.array([cs * w_ecef[0] - sn * w_ecef[1], sn * w_ecef[0] + cs * w_ecef[1],
+                              w_ecef[2]])                          # ECEF -> ECI
+    return (c_bi.T @ v_air).tolist(), omega_air_body, c_bi, altitude
 
 
 def air_relative(planet, time_s, y, wind=None):
@@ -318,49 +354,65 @@ def air_relative(planet, time_s, y, wind=None):
     The air moves with the planet, plus ``wind(altitude_m)`` (north, east, down, m/s) when
     a wind is given. Returns ``(v_air_body, omega_air_body, c_body_to_eci, altitude_m)``.
     """
-    r, v, q, w = y[0:3], y[3:6], y[6:10], y[10:13]
-    c_bi = rigidbody.dcm_from_quaternion(q)
-    we = planet.rotation_rate_rad_s
-    v_air = np.array([v[0] + we * r[1], v[1] - we * r[0], v[2]])   # v - omega_e x r
-    omega_air_body = w - we * c_bi[2, :]                           # w - C^T (0, 0, we)
-    if wind is None:
-        return c_bi.T @ v_air, omega_air_body, c_bi, _altitude(planet, time_s, r)
-    angle = we * time_s
-    c, s = math.cos(angle), math.sin(angle)
-    r_ecef = (c * r[0] + s * r[1], -s * r[0] + c * r[1], r[2])
-    lat, lon, altitude = (float(x) for x in geodetic_from_ecef(planet, r_ecef))
-    w_ecef = dcm_ned_to_ecef(lat, lon) @ np.asarray(wind(altitude), dtype=float)
-    v_air = v_air - np.array([c * w_ecef[0] - s * w_ecef[1], s * w_ecef[0] + c * w_ecef[1],
-                              w_ecef[2]])                          # ECEF -> ECI
-    return c_bi.T @ v_air, omega_air_body, c_bi, altitude
+    y = np.asarray(y, dtype=float)
+    v_air_body, omega_air_body, c_bi, altitude = _air_relative(planet, time_s, y, y.tolist(),
+                                                               wind)
+    return np.array(v_air_body), np.array(omega_air_body), c_bi, altitude
+
+
+#: Aerodynamic models whose ``loads(u, v, w, p, q, r, density, sound)`` gives their
+#: ``forces_and_moments`` as six floats (exact types: a subclass may override either).
+_FLOAT_LOADS = frozenset({RateDamping, Drag, AxisymmetricTableAero})
 
 
 def derivatives(time_s, y, sim: Simulation):
-    """Right-hand side dy/dt of the equations of motion (see the module docstring)."""
-    if not np.all(np.isfinite(y)):
+    """Right-hand side dy/dt of the equations of motion (see the module docstring).
+
+    ``y`` is the state array (13). The arithmetic is done in Python floats, the same
+    operations in the same order as the NumPy form it replaced (kept in
+    ``benchmarks/bench_engine.py``, which counts any difference): the same doubles.
+    """
+    state = y.tolist()
+    # a sum of finite numbers is finite unless it overflows; only then test each one
+    if not math.isfinite(sum(state)) and not np.isfinite(y).all():
         raise SimulationError(f"non-finite state at t = {time_s:.6f} s: {y.tolist()}")
-    r, q, w = y[0:3], y[6:10], y[10:13]
-    mass = sim.mass
-    acceleration = gravity_acceleration(sim.planet, r)
-    if sim.aero.needs_atmosphere:
-        v_air_body, omega_air_body, c_bi, altitude = air_relative(sim.planet, time_s, y,
-                                                                  sim.wind)
-        air = ambient(sim.atmosphere, altitude)
-        if not air.density_kg_m3 >= 0.0:
+    rx, ry, rz, vx, vy, vz, q0, q1, q2, q3, p, q, r = state
+    planet, mass, aero = sim.planet, sim.mass, sim.aero
+    try:
+        gx, gy, gz = gravity_components(planet, rx, ry, rz)
+    except ZeroDivisionError:   # at the centre: NumPy's inf and NaN, as before
+        gx, gy, gz = gravity_acceleration(planet, y[0:3]).tolist()
+    if aero.needs_atmosphere:
+        v_air_body, omega_air_body, c_bi, altitude = _air_relative(planet, time_s, y, state,
+                                                                   sim.wind)
+        atmosphere = sim.atmosphere
+        if type(aero) in _FLOAT_LOADS:
+            density, sound = ambient_density_and_sound(atmosphere, altitude)
+        else:
+            air = ambient(atmosphere, altitude)
+            density = air.density_kg_m3
+        if not density >= 0.0:
             raise SimulationError(
-                f"atmosphere {getattr(sim.atmosphere, 'name', '?')} returned density "
-                f"{air.density_kg_m3} at altitude {altitude:.1f} m (t = {time_s:.6f} s)"
+                f"atmosphere {getattr(atmosphere, 'name', '?')} returned density "
+                f"{density} at altitude {altitude:.1f} m (t = {time_s:.6f} s)"
             )
-        force, moment = sim.aero.forces_and_moments(v_air_body, omega_air_body, air)
-        acceleration = acceleration + c_bi @ force / mass.mass_kg
+        if type(aero) in _FLOAT_LOADS:
+            fx, fy, fz, mx, my, mz = aero.loads(*v_air_body, *omega_air_body, density, sound)
+            force = np.array([fx, fy, fz])
+        else:
+            force, (mx, my, mz) = aero.forces_and_moments(np.array(v_air_body),
+                                                          np.array(omega_air_body), air)
+        m = mass.mass_kg
+        ax, ay, az = (c_bi @ force).tolist()
+        ax, ay, az = gx + ax / m, gy + ay / m, gz + az / m
     else:
-        moment = (0.0, 0.0, 0.0)
-    dy = np.empty(13)
-    dy[0:3] = y[3:6]
-    dy[3:6] = acceleration
-    dy[6:10] = rigidbody.quaternion_derivative(q, w)
-    dy[10:13] = rigidbody.angular_acceleration(mass.inertia_kg_m2, w, moment)
-    return dy
+        ax, ay, az = gx, gy, gz
+        mx = my = mz = 0.0
+    ixx, iyy, izz = mass.inertia_kg_m2
+    return np.array((vx, vy, vz, ax, ay, az)
+                    + rigidbody.quaternion_derivative_components(q0, q1, q2, q3, p, q, r)
+                    + rigidbody.angular_acceleration_components(ixx, iyy, izz, p, q, r,
+                                                                mx, my, mz))
 
 
 def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0) -> SimulationResult:
@@ -398,7 +450,7 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0) -
     settings = sim.integrator
 
     def ground(t, y, *_):
-        return _altitude(planet, t, y[0:3])
+        return _altitude(planet, t, y[0:3].tolist())
     ground.terminal, ground.direction = True, -1.0
 
     def runaway(t, y, *_):
@@ -410,13 +462,13 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0) -
         floor = sim.altitude_floor_m
 
         def altitude_floor(t, y, *_):
-            return _altitude(planet, t, y[0:3]) - floor
+            return _altitude(planet, t, y[0:3].tolist()) - floor
         altitude_floor.terminal, altitude_floor.direction = True, -1.0
         events.append(altitude_floor)
     top = getattr(sim.atmosphere, "altitude_range_m", (-math.inf, math.inf))[1]
     if math.isfinite(top):
         def atmosphere_top(t, y, *_):
-            return _altitude(planet, t, y[0:3]) - top
+            return _altitude(planet, t, y[0:3].tolist()) - top
         atmosphere_top.terminal, atmosphere_top.direction = True, 1.0
         events.append(atmosphere_top)
 

@@ -40,6 +40,7 @@ __all__ = [
     "NESC_ROUND_ROTATING",
     "PLANETS",
     "gravity_acceleration",
+    "gravity_components",
     "geodetic_from_ecef",
     "height_from_ecef",
     "ecef_from_geodetic",
@@ -146,15 +147,25 @@ def gravity_acceleration(planet: Planet, r):
         Position from the planet's centre, m.
     """
     x, y, z = r
+    return np.array(gravity_components(planet, x, y, z))
+
+
+def gravity_components(planet: Planet, x, y, z):
+    """The three components of :func:`gravity_acceleration` at (x, y, z), m/s^2, as a tuple.
+
+    The same operations in the same order; with Python floats (the equations of motion)
+    they are the same doubles as with NumPy scalars, but a position at the centre raises
+    ZeroDivisionError instead of giving NumPy's inf and NaN.
+    """
     r2 = x * x + y * y + z * z
     rn = math.sqrt(r2)
     k = -planet.gm_m3_s2 / (r2 * rn)
     if planet.j2 == 0.0:
-        return np.array([k * x, k * y, k * z])
+        return k * x, k * y, k * z
     c = 1.5 * planet.j2 * planet.equatorial_radius_m**2 / r2
     zz = 5.0 * z * z / r2
     fxy = k * (1.0 + c * (1.0 - zz))
-    return np.array([fxy * x, fxy * y, k * z * (1.0 + c * (3.0 - zz))])
+    return fxy * x, fxy * y, k * z * (1.0 + c * (3.0 - zz))
 
 
 def _sphere_height(p, z, radius):
@@ -166,10 +177,14 @@ def height_from_ecef(planet: Planet, r) -> float:
     """Height above the ellipsoid (m) of one ECEF position ``r`` (3 numbers, m).
 
     The third output of :func:`geodetic_from_ecef`, the same number; on a sphere without
-    computing the latitude and longitude the equations of motion do not need.
+    computing the latitude and longitude the equations of motion do not need. (On a sphere
+    this is :func:`_sphere_height` on one point with ``math.sqrt``, which, like ``np.sqrt``,
+    is correctly rounded: the same double; the distance from the axis stays ``np.hypot``.)
     """
     if planet.flattening == 0.0:
-        return float(_sphere_height(np.hypot(r[0], r[1]), r[2], planet.equatorial_radius_m))
+        p = float(np.hypot(r[0], r[1]))
+        z = float(r[2])
+        return math.sqrt(p * p + z * z) - planet.equatorial_radius_m
     return float(geodetic_from_ecef(planet, r)[2])
 
 
