@@ -18,6 +18,9 @@ speed-up. This script runs
 - the right-hand side :func:`~trailblazer.motion.integrate.derivatives` itself on every
   output row of those runs (and on the rows with the quaternion scaled off unit length),
   and its error messages (non-finite state, negative density, angle above the table);
+- the same right-hand side against the NumPy form it replaced (``numpy_derivatives``
+  below, the code of e9e4d70) on those rows and on randomly perturbed copies of them,
+  counting the states whose result (array bytes, or error and message) differs;
 
 and writes the SHA-256 of every output array (time, state, the NESC time history's
 columns, the right-hand sides), the function-evaluation count and the status into
@@ -34,6 +37,7 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
+import math
 import os
 import subprocess
 import sys
@@ -47,6 +51,248 @@ REFERENCE = Path(__file__).resolve().parent / "bench_engine_reference.json"
 RTOL = 1e-8                         # notebook 08's full build
 VARIANT_FLOOR_FT = 75000.0          # notebook 08's sensitivity variants
 RHS_TIMING_ROWS = 4000              # rows of the model 1 damped run timed in derivatives
+PERTURBED_COPIES = 2                # perturbed copies of each output row for the NumPy form
+
+
+# ---------------------------------------------------------------------------------------
+# The NumPy form of the right-hand side that the float form replaced (main at e9e4d70:
+# integrate.derivatives, air_relative and _altitude, planet.gravity_acceleration and
+# height_from_ecef, rigidbody's quaternion functions, tabulated.ambient and
+# TabulatedAtmosphere.__call__, the forces_and_moments of RateDamping, Drag and
+# AxisymmetricTableAero), kept to count differences on states no reference file holds.
+
+def _np_gravity(planet, r):
+    x, y, z = r
+    r2 = x * x + y * y + z * z
+    rn = math.sqrt(r2)
+    k = -planet.gm_m3_s2 / (r2 * rn)
+    if planet.j2 == 0.0:
+        return np.array([k * x, k * y, k * z])
+    c = 1.5 * planet.j2 * planet.equatorial_radius_m**2 / r2
+    zz = 5.0 * z * z / r2
+    fxy = k * (1.0 + c * (1.0 - zz))
+    return np.array([fxy * x, fxy * y, k * z * (1.0 + c * (3.0 - zz))])
+
+
+def _np_height(planet, r):
+    from trailblazer.motion.planet import geodetic_from_ecef
+
+    if planet.flattening == 0.0:
+        p = np.hypot(r[0], r[1])
+        return float(np.sqrt(p * p + r[2] * r[2]) - planet.equatorial_radius_m)
+    return float(geodetic_from_ecef(planet, r)[2])
+
+
+def _np_altitude(planet, time_s, r_eci):
+    angle = planet.rotation_rate_rad_s * time_s
+    c, s = math.cos(angle), math.sin(angle)
+    r_ecef = (c * r_eci[0] + s * r_eci[1], -s * r_eci[0] + c * r_eci[1], r_eci[2])
+    return _np_height(planet, r_ecef)
+
+
+def _np_dcm(q):
+    q = np.asarray(q, dtype=float)
+    q0, q1, q2, q3 = q / np.sqrt(q @ q)
+    return np.array([
+        [1 - 2 * (q2 * q2 + q3 * q3), 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)],
+        [2 * (q1 * q2 + q0 * q3), 1 - 2 * (q1 * q1 + q3 * q3), 2 * (q2 * q3 - q0 * q1)],
+        [2 * (q1 * q3 - q0 * q2), 2 * (q2 * q3 + q0 * q1), 1 - 2 * (q1 * q1 + q2 * q2)],
+    ])
+
+
+def _np_air_relative(planet, time_s, y, wind=None):
+    from trailblazer.motion.planet import dcm_ned_to_ecef, geodetic_from_ecef
+
+    r, v, q, w = y[0:3], y[3:6], y[6:10], y[10:13]
+    c_bi = _np_dcm(q)
+    we = planet.rotation_rate_rad_s
+    v_air = np.array([v[0] + we * r[1], v[1] - we * r[0], v[2]])
+    omega_air_body = w - we * c_bi[2, :]
+    if wind is None:
+        return c_bi.T @ v_air, omega_air_body, c_bi, _np_altitude(planet, time_s, r)
+    angle = we * time_s
+    c, s = math.cos(angle), math.sin(angle)
+    r_ecef = (c * r[0] + s * r[1], -s * r[0] + c * r[1], r[2])
+    lat, lon, altitude = (float(x) for x in geodetic_from_ecef(planet, r_ecef))
+    w_ecef = dcm_ned_to_ecef(lat, lon) @ np.asarray(wind(altitude), dtype=float)
+    v_air = v_air - np.array([c * w_ecef[0] - s * w_ecef[1], s * w_ecef[0] + c * w_ecef[1],
+                              w_ecef[2]])
+    return c_bi.T @ v_air, omega_air_body, c_bi, altitude
+
+
+def _np_ambient(atmosphere, altitude_m):
+    from trailblazer.atmosphere.tabulated import AmbientState, TabulatedAtmosphere
+
+    low, high = getattr(atmosphere, "altitude_range_m", (-math.inf, math.inf))
+    if altitude_m < low and altitude_m < 0.0 and low <= 0.0:
+        altitude_m = low
+    elif altitude_m > high:
+        altitude_m = high
+    if type(atmosphere).__call__ is not TabulatedAtmosphere.__call__:
+        return atmosphere(altitude_m)
+    self = atmosphere
+    h = float(altitude_m)
+    lo, hi = self.altitude_range_m
+    if not (lo <= h <= hi):
+        raise ValueError(
+            f"altitude_m must be in [{lo:.0f}, {hi:.0f}] m for atmosphere {self.name!r}, "
+            f"got {h:.1f} m"
+        )
+    x = (h - self._h0) / self._dh
+    i = min(int(x), self._n - 2)
+    w = x - i
+    t, a, lnp, lnr = self._t, self._a, self._lnp, self._lnr
+    return AmbientState(
+        t[i] + w * (t[i + 1] - t[i]),
+        math.exp(lnp[i] + w * (lnp[i + 1] - lnp[i])),
+        math.exp(lnr[i] + w * (lnr[i + 1] - lnr[i])),
+        a[i] + w * (a[i + 1] - a[i]),
+    )
+
+
+def _np_rate_damping(self, velocity_air_body, omega_air_body, air):
+    u, v, w = velocity_air_body
+    speed = math.sqrt(u * u + v * v + w * w)
+    k = 0.25 * air.density_kg_m3 * speed * self.reference_area_m2
+    p, q, r = omega_air_body
+    b2, c2 = self.span_m ** 2, self.chord_m ** 2
+    moment = np.array([k * b2 * self.clp_per_rad * p, k * c2 * self.cmq_per_rad * q,
+                       k * b2 * self.cnr_per_rad * r])
+    return np.zeros(3), moment
+
+
+def _np_drag(self, velocity_air_body, omega_air_body, air):
+    u, v, w = velocity_air_body
+    speed = math.sqrt(u * u + v * v + w * w)
+    if self.damping is None:
+        moment = np.zeros(3)
+    else:
+        moment = _np_rate_damping(self.damping, velocity_air_body, omega_air_body, air)[1]
+    if speed == 0.0:
+        return np.zeros(3), moment
+    cd = self.drag_coefficient(speed / air.speed_of_sound_m_s)
+    k = -0.5 * air.density_kg_m3 * speed * self.reference_area_m2 * cd
+    return np.array([k * u, k * v, k * w]), moment
+
+
+def _np_coefficients(self, alpha_deg, mach=None):
+    from trailblazer.motion.aero import _interp_rows
+
+    a = float(alpha_deg)
+    if a > self._alpha[-1] + 1e-9:
+        raise ValueError(
+            f"total angle of attack {a:.3f} deg is above the aerodynamic table "
+            f"(max {self._alpha[-1]:.1f} deg)"
+        )
+    if self.mach is None:
+        return _interp_rows(a, self._alpha_list, self._table_lists)
+    m = min(max(float(mach), self.mach[0]), self.mach[-1])
+    j = int(np.searchsorted(self.mach, m, side="right")) - 1
+    j = min(max(j, 0), len(self.mach) - 2)
+    w = (m - self.mach[j]) / (self.mach[j + 1] - self.mach[j])
+    out = []
+    for t in self._tables:
+        lo = np.interp(a, self._alpha, t[j])
+        hi = np.interp(a, self._alpha, t[j + 1])
+        out.append(float(lo + w * (hi - lo)))
+    return tuple(out)
+
+
+def _np_table(self, velocity_air_body, omega_air_body, air):
+    u, v, w = velocity_air_body
+    cross = math.hypot(v, w)
+    speed = math.sqrt(u * u + cross * cross)
+    if speed == 0.0:
+        return np.zeros(3), np.zeros(3)
+    alpha_deg = math.degrees(math.atan2(cross, u))
+    mach = speed / air.speed_of_sound_m_s
+    ca, cn, xcp = _np_coefficients(self, alpha_deg, mach)
+    qs = 0.5 * air.density_kg_m3 * speed * speed * self.reference_area_m2
+    if cross > 0.0:
+        fy, fz = -qs * cn * v / cross, -qs * cn * w / cross
+    else:
+        fy = fz = 0.0
+    arm = (self.xcg_over_diameter - xcp) * self.diameter_m
+    length = self.reference_length_m
+    damping = qs * length * self.cmq_per_rad * length / (2.0 * speed)
+    _, q, r = omega_air_body
+    moment = np.array([0.0, -arm * fz + damping * q, arm * fy + damping * r])
+    return np.array([-qs * ca, fy, fz]), moment
+
+
+def _np_forces_and_moments(aero, v_air_body, omega_air_body, air):
+    from trailblazer.motion.aero import AxisymmetricTableAero, Drag, RateDamping
+
+    form = {RateDamping: _np_rate_damping, Drag: _np_drag,
+            AxisymmetricTableAero: _np_table}.get(type(aero))
+    if form is None:
+        return aero.forces_and_moments(v_air_body, omega_air_body, air)
+    return form(aero, v_air_body, omega_air_body, air)
+
+
+def numpy_derivatives(time_s, y, sim):
+    """The right-hand side as main at e9e4d70 computed it (NumPy arrays and scalars)."""
+    from trailblazer.motion.integrate import SimulationError
+
+    if not np.all(np.isfinite(y)):
+        raise SimulationError(f"non-finite state at t = {time_s:.6f} s: {y.tolist()}")
+    r, q, w = y[0:3], y[6:10], y[10:13]
+    mass = sim.mass
+    acceleration = _np_gravity(sim.planet, r)
+    if sim.aero.needs_atmosphere:
+        v_air_body, omega_air_body, c_bi, altitude = _np_air_relative(sim.planet, time_s, y,
+                                                                      sim.wind)
+        air = _np_ambient(sim.atmosphere, altitude)
+        if not air.density_kg_m3 >= 0.0:
+            raise SimulationError(
+                f"atmosphere {getattr(sim.atmosphere, 'name', '?')} returned density "
+                f"{air.density_kg_m3} at altitude {altitude:.1f} m (t = {time_s:.6f} s)"
+            )
+        force, moment = _np_forces_and_moments(sim.aero, v_air_body, omega_air_body, air)
+        acceleration = acceleration + c_bi @ force / mass.mass_kg
+    else:
+        moment = (0.0, 0.0, 0.0)
+    q0, q1, q2, q3 = q
+    p, r_q, r_ = w
+    ixx, iyy, izz = mass.inertia_kg_m2
+    mx, my, mz = moment
+    dy = np.empty(13)
+    dy[0:3] = y[3:6]
+    dy[3:6] = acceleration
+    dy[6:10] = 0.5 * np.array([-q1 * p - q2 * r_q - q3 * r_, q0 * p + q2 * r_ - q3 * r_q,
+                               q0 * r_q - q1 * r_ + q3 * p, q0 * r_ + q1 * r_q - q2 * p])
+    dy[10:13] = np.array([(mx - (izz - iyy) * r_q * r_) / ixx, (my - (ixx - izz) * r_ * p) / iyy,
+                          (mz - (iyy - ixx) * p * r_q) / izz])
+    return dy
+
+
+def _outcome(function, time_s, y, sim):
+    """``function(time_s, y, sim)`` as bytes: the array, or the error's type and message."""
+    try:
+        return np.asarray(function(time_s, y, sim)).tobytes()
+    except Exception as exc:
+        return f"{type(exc).__name__}: {exc}".encode()
+
+
+def compare_with_numpy_form(sim, result, derivatives, rng) -> tuple[int, int]:
+    """(states compared, differences) of derivatives against numpy_derivatives.
+
+    The states: every output row as is, with the quaternion off unit length, and
+    ``PERTURBED_COPIES`` copies with each component moved by a random 1e-7 relative.
+    """
+    rows = np.asarray(result.state)
+    states = [rows]
+    skew = rows.copy()
+    skew[:, 6:10] *= 1.0 + 2.0 ** -20
+    states.append(skew)
+    for _ in range(PERTURBED_COPIES):
+        states.append(rows * (1.0 + 1e-7 * rng.standard_normal(rows.shape)))
+    compared = differ = 0
+    for block in states:
+        for t, y in zip(result.time_s.tolist(), block, strict=True):
+            compared += 1
+            differ += _outcome(derivatives, t, y, sim) != _outcome(numpy_derivatives, t, y, sim)
+    return compared, differ
 
 
 def _digest(array) -> str:
@@ -183,6 +429,8 @@ def run(record: bool) -> dict:
     groups["scenarios"] = _scenario_cases()
     out = {"theory": reentries["theory"], "cases": {}, "seconds": {}}
     timing_case = None
+    rng = np.random.default_rng(20261215)
+    numpy_form = [0, 0]
     for group, cases in groups.items():
         total = 0.0
         for name, make in cases:
@@ -203,6 +451,9 @@ def run(record: bool) -> dict:
             if result is not None:
                 entry.update(_record_result(result, time_history))
                 entry.update(_rhs_record(sim, result, derivatives))
+                compared, differ = compare_with_numpy_form(sim, result, derivatives, rng)
+                numpy_form[0] += compared
+                numpy_form[1] += differ
             out["cases"][name] = entry
             print(f"  {name}: {entry.get('status', '')} {entry.get('error', '')[:70]}",
                   flush=True)
@@ -211,6 +462,8 @@ def run(record: bool) -> dict:
     sim, result = timing_case
     if record:
         out["errors"] = _error_messages(derivatives, sim)
+        out["numpy_form"] = {"states": numpy_form[0], "differ": numpy_form[1]}
+        out["numpy_form_errors"] = _error_messages(numpy_derivatives, sim)
     t = result.time_s[:RHS_TIMING_ROWS].tolist()
     y = list(result.state[:RHS_TIMING_ROWS])
     best = np.inf
@@ -273,7 +526,9 @@ def main() -> int:
         print("== new", flush=True)
     now = run(record=True)
     if args.write_reference:
-        REFERENCE.write_text(json.dumps(now, indent=1, sort_keys=True) + "\n")
+        REFERENCE.write_text(json.dumps({k: v for k, v in now.items()
+                                         if not k.startswith("numpy_form")},
+                                        indent=1, sort_keys=True) + "\n")
         print(f"wrote {REFERENCE}")
         return 0
     reference = json.loads(REFERENCE.read_text())
@@ -281,6 +536,12 @@ def main() -> int:
     runs = len(now["cases"])
     print(f"bit-identity: {compared} hashes and values of {runs} runs compared with "
           f"{REFERENCE.name}, {differ} differ")
+    form = now["numpy_form"]
+    same_errors = now["numpy_form_errors"] == now["errors"]
+    print(f"NumPy form: derivatives on {form['states']} states (output rows, |q| != 1, "
+          f"perturbed copies) compared with the replaced NumPy form, {form['differ']} differ; "
+          f"error messages {'the same' if same_errors else 'DIFFER'}")
+    differ += form["differ"] + (not same_errors)
     base = old if old is not None else reference
     label = "old (--old-root, this session)" if old is not None else "reference file"
     for group, seconds in now["seconds"].items():
