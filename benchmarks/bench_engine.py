@@ -274,11 +274,21 @@ def _outcome(function, time_s, y, sim):
         return f"{type(exc).__name__}: {exc}".encode()
 
 
-def compare_with_numpy_form(sim, result, derivatives, rng) -> tuple[int, int]:
-    """(states compared, differences) of derivatives against numpy_derivatives.
+def simulate_rhs(sim, derivatives):
+    """The right-hand side ``simulate`` hands to solve_ivp for ``sim``: the compiled one
+    (``integrate._compiled``) where it applies, else ``derivatives`` (also for old code)."""
+    from trailblazer.motion import integrate
+
+    compiled = getattr(integrate, "_compiled", None)
+    return (compiled(sim) if compiled is not None else None) or derivatives
+
+
+def compare_with_numpy_form(sim, result, functions, rng) -> dict:
+    """States compared and differences of each of ``functions`` against numpy_derivatives.
 
     The states: every output row as is, with the quaternion off unit length, and
     ``PERTURBED_COPIES`` copies with each component moved by a random 1e-7 relative.
+    ``functions`` maps a name to a right-hand side; returns {name: [compared, differ]}.
     """
     rows = np.asarray(result.state)
     states = [rows]
@@ -287,12 +297,81 @@ def compare_with_numpy_form(sim, result, derivatives, rng) -> tuple[int, int]:
     states.append(skew)
     for _ in range(PERTURBED_COPIES):
         states.append(rows * (1.0 + 1e-7 * rng.standard_normal(rows.shape)))
-    compared = differ = 0
+    counts = {name: [0, 0] for name in functions}
     for block in states:
         for t, y in zip(result.time_s.tolist(), block, strict=True):
-            compared += 1
-            differ += _outcome(derivatives, t, y, sim) != _outcome(numpy_derivatives, t, y, sim)
-    return compared, differ
+            expected = _outcome(numpy_derivatives, t, y, sim)
+            for name, function in functions.items():
+                counts[name][0] += 1
+                counts[name][1] += _outcome(function, t, y, sim) != expected
+    return counts
+
+
+def _time_per_call(function, sim, result) -> float:
+    """Best of 5 mean time of one call of ``function`` over the first rows, us."""
+    t = result.time_s[:RHS_TIMING_ROWS].tolist()
+    y = list(result.state[:RHS_TIMING_ROWS])
+    best = np.inf
+    for _ in range(5):
+        start = time.perf_counter()
+        for ti, yi in zip(t, y, strict=True):
+            function(ti, yi, sim)
+        best = min(best, time.perf_counter() - start)
+    return 1e6 * best / len(t)
+
+
+PRIMITIVE_SAMPLES = 1_000_000
+
+
+def check_primitives(n=PRIMITIVE_SAMPLES, seed=20261216) -> dict:
+    """Differences of the kernels' pieces from what the Python form calls, on ``n`` inputs.
+
+    The products against NumPy's own calls one by one (``c.T @ x``, ``c @ x`` on a fresh
+    C-ordered 3x3 matrix, ``q @ q`` on a 4-vector), with random magnitudes and a third of
+    the entries zeros of either sign; the C-library functions compiled by Numba against
+    ``math`` (exp, cos, sin, atan2, degrees) and ``np.hypot``. Returns {piece: differ}.
+    """
+    import numba
+
+    from trailblazer.motion import kernels
+
+    @numba.njit
+    def libm(a, b):
+        out = np.empty((6, a.size))
+        for i in range(a.size):
+            out[0, i], out[1, i] = math.exp(a[i] * 1e-3), math.cos(a[i])
+            out[2, i], out[3, i] = math.sin(a[i]), math.atan2(abs(b[i]), a[i])
+            out[4, i], out[5, i] = math.degrees(a[i]), math.hypot(a[i], b[i])
+        return out
+
+    rng = np.random.default_rng(seed)
+    mats = rng.standard_normal((n, 3, 3)) * 10.0 ** rng.integers(-4, 5, (n, 3, 3))
+    vecs = rng.standard_normal((n, 4)) * 10.0 ** rng.integers(-4, 5, (n, 4))
+    for a in (mats, vecs):
+        zero = rng.random(a.shape) < 1 / 3
+        a[zero] = np.where(rng.random(a.shape) < 0.5, 0.0, -0.0)[zero]
+    counts = {"c.T @ x": 0, "c @ x": 0, "q @ q": 0}
+    for c, q in zip(mats, vecs, strict=True):
+        x = q[:3].copy()
+        counts["c.T @ x"] += (c.T @ x).tobytes() != kernels.matvec_transposed(c, x).tobytes()
+        counts["c @ x"] += (c @ x).tobytes() != kernels.matvec(c, x).tobytes()
+        counts["q @ q"] += np.float64(q @ q).tobytes() != np.float64(
+            kernels.squared_norm4(q[0], q[1], q[2], q[3])).tobytes()
+    a = rng.standard_normal(n) * 10.0 ** rng.uniform(-4, 4, n)
+    b = rng.standard_normal(n) * 10.0 ** rng.uniform(-4, 4, n)
+    out = libm(a, b)
+    a_list, b_list = a.tolist(), b.tolist()
+    python = {
+        "exp": [math.exp(x * 1e-3) for x in a_list],
+        "cos": [math.cos(x) for x in a_list], "sin": [math.sin(x) for x in a_list],
+        "atan2": [math.atan2(abs(y), x) for x, y in zip(a_list, b_list, strict=True)],
+        "degrees": [math.degrees(x) for x in a_list],
+        "np.hypot": [float(np.hypot(x, y)) for x, y in zip(a_list, b_list, strict=True)],
+    }
+    for row, (name, values) in enumerate(python.items()):
+        counts[name] = int(np.count_nonzero(out[row].view(np.int64)
+                                            != np.array(values).view(np.int64)))
+    return counts
 
 
 def _digest(array) -> str:
@@ -387,8 +466,8 @@ def _scenario_cases():
             for p in sorted((ROOT / "scenarios").glob("*.toml"))]
 
 
-def _error_messages(derivatives, sim) -> dict:
-    """The messages of derivatives()'s guards (they are part of its behaviour)."""
+def _error_messages(rhs_of, sim) -> dict:
+    """The messages of the guards of ``rhs_of(sim)`` (part of derivatives' behaviour)."""
     import dataclasses
 
     from trailblazer.atmosphere.tabulated import AmbientState
@@ -412,7 +491,7 @@ def _error_messages(derivatives, sim) -> dict:
     tries["above the table"] = (sim, steep)
     for key, (s, y) in tries.items():
         try:
-            derivatives(1.25, y, s)
+            rhs_of(s)(1.25, y, s)
             out[key] = "no error"
         except Exception as exc:
             out[key] = f"{type(exc).__name__}: {exc}"
@@ -430,7 +509,7 @@ def run(record: bool) -> dict:
     out = {"theory": reentries["theory"], "cases": {}, "seconds": {}}
     timing_case = None
     rng = np.random.default_rng(20261215)
-    numpy_form = [0, 0]
+    numpy_form = {}
     for group, cases in groups.items():
         total = 0.0
         for name, make in cases:
@@ -451,9 +530,15 @@ def run(record: bool) -> dict:
             if result is not None:
                 entry.update(_record_result(result, time_history))
                 entry.update(_rhs_record(sim, result, derivatives))
-                compared, differ = compare_with_numpy_form(sim, result, derivatives, rng)
-                numpy_form[0] += compared
-                numpy_form[1] += differ
+                functions = {"derivatives": derivatives}
+                rhs = simulate_rhs(sim, derivatives)
+                if rhs is not derivatives:
+                    functions["compiled"] = rhs
+                for function, (n, d) in compare_with_numpy_form(sim, result, functions,
+                                                                rng).items():
+                    numpy_form.setdefault(function, [0, 0])
+                    numpy_form[function][0] += n
+                    numpy_form[function][1] += d
             out["cases"][name] = entry
             print(f"  {name}: {entry.get('status', '')} {entry.get('error', '')[:70]}",
                   flush=True)
@@ -461,20 +546,16 @@ def run(record: bool) -> dict:
         print(f"{group}: {len(cases)} runs, {total:.2f} s", flush=True)
     sim, result = timing_case
     if record:
-        out["errors"] = _error_messages(derivatives, sim)
-        out["numpy_form"] = {"states": numpy_form[0], "differ": numpy_form[1]}
-        out["numpy_form_errors"] = _error_messages(numpy_derivatives, sim)
-    t = result.time_s[:RHS_TIMING_ROWS].tolist()
-    y = list(result.state[:RHS_TIMING_ROWS])
-    best = np.inf
-    for _ in range(5):
-        start = time.perf_counter()
-        for ti, yi in zip(t, y, strict=True):
-            derivatives(ti, yi, sim)
-        best = min(best, time.perf_counter() - start)
-    out["derivatives_us_per_call"] = 1e6 * best / len(t)
-    print(f"derivatives: {out['derivatives_us_per_call']:.2f} us per call "
-          f"(best of 5 over {len(t)} states of the model 1 damped run)", flush=True)
+        out["errors"] = _error_messages(lambda s: derivatives, sim)
+        out["numpy_form"] = numpy_form
+        out["numpy_form_errors"] = _error_messages(lambda s: numpy_derivatives, sim)
+        out["compiled_errors"] = _error_messages(lambda s: simulate_rhs(s, derivatives), sim)
+    out["derivatives_us_per_call"] = _time_per_call(derivatives, sim, result)
+    out["rhs_us_per_call"] = _time_per_call(simulate_rhs(sim, derivatives), sim, result)
+    print(f"derivatives: {out['derivatives_us_per_call']:.2f} us per call; the right-hand "
+          f"side simulate uses: {out['rhs_us_per_call']:.2f} us per call (best of 5 over "
+          f"{min(RHS_TIMING_ROWS, result.time_s.size)} states of the model 1 damped run)",
+          flush=True)
     return out
 
 
@@ -513,11 +594,13 @@ def main() -> int:
     parser.add_argument("--write-reference", action="store_true")
     parser.add_argument("--old-root", type=Path, help="checkout whose package gives old times")
     parser.add_argument("--times-only", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--primitives", action="store_true",
+                        help=f"also check the kernels' pieces on {PRIMITIVE_SAMPLES} inputs")
     args = parser.parse_args()
     if args.times_only:
         now = run(record=False)
-        print(json.dumps({"seconds": now["seconds"],
-                          "derivatives_us_per_call": now["derivatives_us_per_call"]}))
+        print(json.dumps({k: now[k] for k in ("seconds", "derivatives_us_per_call",
+                                              "rhs_us_per_call")}))
         return 0
     old = None
     if args.old_root is not None:
@@ -525,9 +608,11 @@ def main() -> int:
         old = _old_timings(args.old_root)
         print("== new", flush=True)
     now = run(record=True)
+    primitives = check_primitives() if args.primitives else None
     if args.write_reference:
         REFERENCE.write_text(json.dumps({k: v for k, v in now.items()
-                                         if not k.startswith("numpy_form")},
+                                         if not k.startswith(("numpy_form", "compiled",
+                                                              "rhs_us"))},
                                         indent=1, sort_keys=True) + "\n")
         print(f"wrote {REFERENCE}")
         return 0
@@ -536,12 +621,18 @@ def main() -> int:
     runs = len(now["cases"])
     print(f"bit-identity: {compared} hashes and values of {runs} runs compared with "
           f"{REFERENCE.name}, {differ} differ")
-    form = now["numpy_form"]
-    same_errors = now["numpy_form_errors"] == now["errors"]
-    print(f"NumPy form: derivatives on {form['states']} states (output rows, |q| != 1, "
-          f"perturbed copies) compared with the replaced NumPy form, {form['differ']} differ; "
-          f"error messages {'the same' if same_errors else 'DIFFER'}")
-    differ += form["differ"] + (not same_errors)
+    same_errors = now["numpy_form_errors"] == now["errors"] == now["compiled_errors"]
+    for name, (states, count) in now["numpy_form"].items():
+        print(f"NumPy form: {name} on {states} states (output rows, |q| != 1, perturbed "
+              f"copies) compared with the replaced NumPy form, {count} differ")
+        differ += count
+    print(f"error messages of derivatives, the compiled right-hand side and the NumPy form: "
+          f"{'the same' if same_errors else 'DIFFER'}")
+    differ += not same_errors
+    if primitives is not None:
+        print(f"kernel pieces on {PRIMITIVE_SAMPLES} random inputs each, differences: "
+              + ", ".join(f"{k} {v}" for k, v in primitives.items()))
+        differ += sum(primitives.values())
     base = old if old is not None else reference
     label = "old (--old-root, this session)" if old is not None else "reference file"
     for group, seconds in now["seconds"].items():
@@ -550,9 +641,11 @@ def main() -> int:
     total_old, total_new = sum(base["seconds"].values()), sum(now["seconds"].values())
     print(f"time all runs: old {total_old:.2f} s, new {total_new:.2f} s, ratio "
           f"{total_old / total_new:.2f} (old from the {label})")
-    print(f"derivatives per call: old {base['derivatives_us_per_call']:.2f} us, new "
-          f"{now['derivatives_us_per_call']:.2f} us, ratio "
-          f"{base['derivatives_us_per_call'] / now['derivatives_us_per_call']:.2f}")
+    old_call = base['derivatives_us_per_call']
+    for key, label in (("derivatives_us_per_call", "derivatives (Python floats)"),
+                       ("rhs_us_per_call", "right-hand side simulate uses")):
+        print(f"per call, old derivatives {old_call:.2f} us, new {label} {now[key]:.2f} us, "
+              f"ratio {old_call / now[key]:.2f}")
     return 1 if differ else 0
 
 

@@ -20,7 +20,12 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from trailblazer.atmosphere.tabulated import Vacuum, ambient, ambient_density_and_sound
+from trailblazer.atmosphere.tabulated import (
+    TabulatedAtmosphere,
+    Vacuum,
+    ambient,
+    ambient_density_and_sound,
+)
 from trailblazer.motion import rigidbody
 from trailblazer.motion.aero import AxisymmetricTableAero, Drag, NoAero, RateDamping
 from trailblazer.motion.planet import (
@@ -415,6 +420,36 @@ def derivatives(time_s, y, sim: Simulation):
                                                                 mx, my, mz))
 
 
+def _compiled(sim: Simulation):
+    """The compiled right-hand side of ``sim`` (:mod:`~trailblazer.motion.kernels`), or None.
+
+    It covers a body of revolution with a 1-D table in a tabulated atmosphere on a sphere
+    without wind (the note's reentries), gives the same doubles as :func:`derivatives` and
+    hands every other state to it (non-finite, outside a table, ...), so the errors are its.
+    """
+    if not (type(sim.aero) is AxisymmetricTableAero and sim.aero.mach is None
+            and sim.wind is None and sim.planet.flattening == 0.0
+            and type(sim.atmosphere).__call__ is TabulatedAtmosphere.__call__):
+        return None
+    from trailblazer.motion import kernels
+
+    data, work = kernels.pack(sim), np.empty(kernels.WORK_SIZE)
+    air_terms, loads_and_rates, v_index = kernels.air_terms, kernels.loads_and_rates, \
+        kernels.UVW + 1
+    hypot, empty = math.hypot, np.empty
+
+    def compiled_derivatives(time_s, y, sim):
+        if air_terms(time_s, y, data, work) == 0:
+            dy = empty(13)
+            # Python's math.hypot is CPython's own algorithm, not the C library's: here
+            if loads_and_rates(y, work, hypot(work[v_index], work[v_index + 1]), data,
+                               dy) == 0:
+                return dy
+        return derivatives(time_s, y, sim)
+
+    return compiled_derivatives
+
+
 def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0) -> SimulationResult:
     """Integrate ``sim`` from t = 0 to ``duration_s`` or the first altitude event.
 
@@ -496,7 +531,8 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0) -
         t_eval = np.append(t_eval, sim.duration_s)
 
     solution = solve_ivp(
-        derivatives, (0.0, sim.duration_s), y0, method=settings.method, t_eval=t_eval,
+        _compiled(sim) or derivatives, (0.0, sim.duration_s), y0, method=settings.method,
+        t_eval=t_eval,
         rtol=settings.rtol, atol=settings.atol_vector(), max_step=settings.max_step_s,
         events=events, args=(sim,), dense_output=False,
     )
