@@ -8,18 +8,21 @@ angle of attack. :data:`COLUMNS` documents each column with its unit.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pandas as pd
 
 from trailblazer.atmosphere.tabulated import ambient
 from trailblazer.motion import rigidbody
 from trailblazer.motion.aero import total_angle_of_attack
-from trailblazer.motion.integrate import air_relative
+from trailblazer.motion.integrate import _FLOAT_LOADS, _air_relative
 from trailblazer.motion.planet import (
     dcm_eci_to_ecef,
     dcm_ned_to_ecef,
     geodetic_from_ecef,
     gravity_acceleration,
+    gravity_components,
 )
 from trailblazer.units import FT, KNOT, LBF, LBF_FT2, RANKINE, SLUG_FT3
 
@@ -74,7 +77,7 @@ def time_history(result) -> pd.DataFrame:
     planet = sim.planet
     t = np.asarray(result.time_s)
     y = np.asarray(result.state)
-    r_eci, v_eci, q, w = y[:, 0:3], y[:, 3:6], y[:, 6:10], y[:, 10:13]
+    r_eci, v_eci, w = y[:, 0:3], y[:, 3:6], y[:, 10:13]
     c_ie = dcm_eci_to_ecef(planet, t)                                  # (n, 3, 3)
     r_ecef = np.einsum("nij,nj->ni", c_ie, r_eci)
     lat, lon, alt = geodetic_from_ecef(planet, r_ecef)
@@ -82,22 +85,38 @@ def time_history(result) -> pd.DataFrame:
     we = np.array([0.0, 0.0, planet.rotation_rate_rad_s])
     v_rel_eci = v_eci - np.cross(we, r_eci)
     v_ned = np.einsum("nji,nj->ni", c_ne, np.einsum("nij,nj->ni", c_ie, v_rel_eci))
-    c_bi = np.array([rigidbody.dcm_from_quaternion(qi) for qi in q])   # body -> ECI
+    n = t.size
+    # Row by row in Python floats, the operations of air_relative, ambient, the model's
+    # forces_and_moments and np.linalg.norm (sqrt of the BLAS dot): the same doubles.
+    rows = {key: [] for key in ("c_bi", "gravity", "v_air_body", "air", "loads")}
+    fast_loads = type(sim.aero) in _FLOAT_LOADS
+    for i, (time_s, state) in enumerate(zip(t.tolist(), y.tolist(), strict=True)):
+        try:
+            g = np.array(gravity_components(planet, *state[0:3]))
+        except ZeroDivisionError:   # at the centre: NumPy's inf and NaN, as before
+            g = gravity_acceleration(planet, y[i, 0:3])
+        rows["gravity"].append(math.sqrt(g.dot(g)))
+        v_b, w_b, c_row, altitude = _air_relative(planet, time_s, y[i], state, sim.wind)
+        rows["c_bi"].append(c_row)
+        rows["v_air_body"].append(v_b)
+        air = ambient(sim.atmosphere, altitude)
+        rows["air"].append((air.temperature_K, air.pressure_Pa, air.density_kg_m3,
+                            air.speed_of_sound_m_s))
+        if fast_loads:
+            rows["loads"].append(sim.aero.loads(*v_b, *w_b, air.density_kg_m3,
+                                                air.speed_of_sound_m_s))
+        else:
+            f, m = sim.aero.forces_and_moments(np.array(v_b), np.array(w_b), air)
+            rows["loads"].append(tuple(np.asarray(f, dtype=float).tolist())
+                                 + tuple(np.asarray(m, dtype=float).tolist()))
+    c_bi = np.array(rows["c_bi"]).reshape(n, 3, 3)                     # body -> ECI
     c_bn = np.einsum("nji,njk,nkl->nil", c_ne, c_ie, c_bi)             # body -> NED
     yaw, pitch, roll = rigidbody.euler_321_from_dcm(c_bn)
-    gravity = np.array([np.linalg.norm(gravity_acceleration(planet, ri)) for ri in r_eci])
-
-    n = t.size
-    temperature, pressure, density, sound = (np.zeros(n) for _ in range(4))
-    force, moment = np.zeros((n, 3)), np.zeros((n, 3))
-    v_air_body = np.zeros((n, 3))
-    for i in range(n):
-        v_b, w_b, _, altitude = air_relative(planet, t[i], y[i], sim.wind)
-        v_air_body[i] = v_b
-        air = ambient(sim.atmosphere, altitude)
-        temperature[i], pressure[i] = air.temperature_K, air.pressure_Pa
-        density[i], sound[i] = air.density_kg_m3, air.speed_of_sound_m_s
-        force[i], moment[i] = sim.aero.forces_and_moments(v_b, w_b, air)
+    gravity = np.array(rows["gravity"], dtype=float)
+    temperature, pressure, density, sound = np.array(rows["air"], dtype=float).reshape(n, 4).T
+    loads = np.array(rows["loads"], dtype=float).reshape(n, 6)
+    force, moment = loads[:, :3], loads[:, 3:]
+    v_air_body = np.array(rows["v_air_body"], dtype=float).reshape(n, 3)
     airspeed = np.linalg.norm(v_air_body, axis=1)
     columns = {
         "time": t,
