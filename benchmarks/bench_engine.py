@@ -4,6 +4,7 @@ Plain script (no asserts on time)::
 
     python benchmarks/bench_engine.py                      # compare with the reference
     python benchmarks/bench_engine.py --old-root /work/main   # also time an old checkout
+    python benchmarks/bench_engine.py --primitives         # also the kernels' pieces
     python benchmarks/bench_engine.py --write-reference    # only from unmodified code
 
 The engine (:mod:`trailblazer.motion.integrate`) must give the same doubles after any
@@ -18,15 +19,22 @@ speed-up. This script runs
 - the right-hand side :func:`~trailblazer.motion.integrate.derivatives` itself on every
   output row of those runs (and on the rows with the quaternion scaled off unit length),
   and its error messages (non-finite state, negative density, angle above the table);
-- the same right-hand side against the NumPy form it replaced (``numpy_derivatives``
-  below, the code of e9e4d70) on those rows and on randomly perturbed copies of them,
-  counting the states whose result (array bytes, or error and message) differs;
+- the same right-hand side, and the compiled one ``simulate`` uses where it applies
+  (:mod:`trailblazer.motion.kernels`), against the NumPy form they replaced
+  (``numpy_derivatives`` below, the code of e9e4d70) on those rows and on randomly
+  perturbed copies of them, counting the states whose result (array bytes, or error and
+  message) differs;
+- with ``--primitives``, the kernels' pieces on 10^6 random inputs each: their 3x3
+  products and ``q @ q`` against NumPy's calls, the C-library functions Numba compiles
+  against ``math`` and ``np.hypot``;
 
 and writes the SHA-256 of every output array (time, state, the NESC time history's
 columns, the right-hand sides), the function-evaluation count and the status into
 ``bench_engine_reference.json`` (``--write-reference``, made from the unmodified engine of
 main at e9e4d70), or compares them with it and counts the differences (the goal is none).
-It also reports the time of each group of runs and of one ``derivatives`` call; with
+It also reports the time of each group of runs (``simulate``), of their time histories
+(``outputs.time_history``) and of one call of ``derivatives`` and of the right-hand side
+``simulate`` uses; with
 ``--old-root`` the same timings are taken first with the package of that checkout (in a
 subprocess) and the old/new ratios printed. Times depend on the load of the machine:
 compare ratios taken in the same session.
@@ -382,9 +390,8 @@ def _digest(array) -> str:
     return h.hexdigest()
 
 
-def _record_result(result, time_history) -> dict:
-    """Hashes of one SimulationResult and of its NESC time history."""
-    table = time_history(result)
+def _record_result(result, table) -> dict:
+    """Hashes of one SimulationResult and of its NESC time history ``table``."""
     return {"time_s": _digest(result.time_s), "state": _digest(result.state),
             "nfev": int(result.n_function_evaluations), "status": result.status,
             "rows": int(result.time_s.size),
@@ -510,6 +517,7 @@ def run(record: bool) -> dict:
     timing_case = None
     rng = np.random.default_rng(20261215)
     numpy_form = {}
+    history_seconds = 0.0
     for group, cases in groups.items():
         total = 0.0
         for name, make in cases:
@@ -522,13 +530,17 @@ def run(record: bool) -> dict:
             total += time.perf_counter() - start
             if timing_case is None and group == "reentry":
                 timing_case = (sim, result)
+            if result is not None:
+                start = time.perf_counter()
+                table = time_history(result)
+                history_seconds += time.perf_counter() - start
             if not record:
                 continue
             entry = {}
             if error is not None:
                 entry["error"] = f"{type(error).__name__}: {error}"
             if result is not None:
-                entry.update(_record_result(result, time_history))
+                entry.update(_record_result(result, table))
                 entry.update(_rhs_record(sim, result, derivatives))
                 functions = {"derivatives": derivatives}
                 rhs = simulate_rhs(sim, derivatives)
@@ -544,6 +556,9 @@ def run(record: bool) -> dict:
                   flush=True)
         out["seconds"][group] = total
         print(f"{group}: {len(cases)} runs, {total:.2f} s", flush=True)
+    out["seconds"]["time histories"] = history_seconds
+    print(f"time histories of all runs (outputs.time_history): {history_seconds:.2f} s",
+          flush=True)
     sim, result = timing_case
     if record:
         out["errors"] = _error_messages(lambda s: derivatives, sim)
@@ -635,13 +650,15 @@ def main() -> int:
         differ += sum(primitives.values())
     base = old if old is not None else reference
     label = "old (--old-root, this session)" if old is not None else "reference file"
-    for group, seconds in now["seconds"].items():
-        print(f"time {group}: old {base['seconds'][group]:.2f} s, new {seconds:.2f} s, "
-              f"ratio {base['seconds'][group] / seconds:.2f}")
-    total_old, total_new = sum(base["seconds"].values()), sum(now["seconds"].values())
+    groups = [g for g in now["seconds"] if g in base["seconds"]]
+    for group in groups:
+        old_s, new_s = base["seconds"][group], now["seconds"][group]
+        print(f"time {group}: old {old_s:.2f} s, new {new_s:.2f} s, ratio {old_s / new_s:.2f}")
+    total_old = sum(base["seconds"][g] for g in groups)
+    total_new = sum(now["seconds"][g] for g in groups)
     print(f"time all runs: old {total_old:.2f} s, new {total_new:.2f} s, ratio "
           f"{total_old / total_new:.2f} (old from the {label})")
-    old_call = base['derivatives_us_per_call']
+    old_call = base["derivatives_us_per_call"]
     for key, label in (("derivatives_us_per_call", "derivatives (Python floats)"),
                        ("rhs_us_per_call", "right-hand side simulate uses")):
         print(f"per call, old derivatives {old_call:.2f} us, new {label} {now[key]:.2f} us, "

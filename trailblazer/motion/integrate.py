@@ -10,6 +10,12 @@ attitude ``dq/dt = q * (0, omega) / 2`` (the attitude is taken from ``q / |q|``,
 drift of |q| never enters the physics; outputs are normalised); rotation by Euler's equations
 about principal axes. The air moves with the rotating planet plus an optional wind
 (:mod:`~trailblazer.motion.wind`); aerodynamic forces see the air-relative velocity.
+
+Speed: :func:`derivatives` computes in Python floats, and :func:`simulate` hands the
+integrator the compiled equivalent of :mod:`~trailblazer.motion.kernels` where it applies
+(a body of revolution on a sphere, the note's reentries); both give the doubles of the
+NumPy form they replaced (``benchmarks/bench_engine.py`` compares them on every state of
+the checked runs).
 """
 
 from __future__ import annotations

@@ -20,6 +20,11 @@ differences against the NumPy form they replaced on every state of the checked r
 - Python's ``math.hypot`` is *not* the C library's (CPython has its own algorithm), so the
   transverse air speed ``math.hypot(v, w)`` is taken in Python between the two kernels.
 
+OpenBLAS chooses its kernels by CPU at run time (this build: DYNAMIC_ARCH, checked on an
+AVX-512 Xeon), so on another processor NumPy's own products might round otherwise; then
+the compiled and the Python form could differ in the last bit there, and
+``python benchmarks/bench_engine.py --primitives`` shows it.
+
 No fast-math, so nothing is reassociated or contracted except the explicit ``_fma``. Any
 state off the plain path (non-finite, zero quaternion, at the planet's centre, outside the
 atmosphere table, zero airspeed, an angle above the aerodynamic table) returns a nonzero
