@@ -37,6 +37,7 @@ import numpy as np
 
 from trailblazer.motion.aero import AxisymmetricTableAero
 from trailblazer.motion.integrate import Simulation, initial_state_vector
+from trailblazer.note.study import batch_kernels as _kernels
 from trailblazer.note.study.batch_kernels import flight_terms as _flight_terms
 from trailblazer.note.study.batch_kernels import rhs as _rhs
 from trailblazer.note.study.batch_kernels import rhs_terms as _rhs_terms
@@ -51,6 +52,9 @@ DEFAULT_STEP_S = 0.004
 SLOW_BELOW_FT = 40000.0
 SLOW_STEP_S = 0.016
 _EXTREMA_CAPACITY = 6000
+#: Status of a run by its code in the compiled loop (see :class:`TrajectoryRecord`).
+STATUS = {_kernels.TIME_LIMIT: "time limit", _kernels.NON_FINITE: "non-finite",
+          _kernels.LEFT_TABLE: "left table", _kernels.GROUND: "ground"}
 
 
 @dataclass(frozen=True)
@@ -251,47 +255,44 @@ class _Model:
             1.0 / self.mass, self.ix, self.inv_it, self.xcg, self.diameter, self.area,
             self.length, self.cmq]))
 
-    def flight(self, y):
-        """Air data of states ``y`` (13, K): altitude, total alpha (deg), speed, rho, T, a."""
-        altitude, speed, u, v, w, temperature, ln_density, sound = _flight_terms(
-            y, self.radius, self.atmosphere.arrays())
+    def air_data(self, altitude, speed, u, v, w, temperature, ln_density, sound):
+        """Altitude, total alpha (deg), speed, rho, T, a from :func:`_flight_terms`."""
         cross = np.hypot(v, w)
         return (altitude, np.degrees(np.arctan2(cross, u)), speed, np.exp(ln_density),
                 temperature, sound)
 
-    def __call__(self, y):
-        # The arithmetic runs in two compiled loops; the transcendental functions (hypot,
-        # arctan2, exp) stay NumPy calls between them, so every bit is NumPy's.
-        u, v, w, ln_density, sound = _rhs_terms(y, self.radius, self.atmosphere.arrays())
+    def flight(self, y):
+        """Air data of states ``y`` (13, K): altitude, total alpha (deg), speed, rho, T, a."""
+        return self.air_data(*_flight_terms(y, self.radius, self.atmosphere.arrays()))
+
+    def derivative(self, y, u, v, w, ln_density, sound):
+        """dy/dt of states ``y`` (13, K) from their :func:`_rhs_terms` (u, v, w, ln rho, a)."""
         cross = np.hypot(v, w)
         alpha_deg = np.degrees(np.arctan2(cross, u))
         return _rhs(y, u, v, w, cross, alpha_deg, np.exp(ln_density), sound, self.gm,
                     self.parameters, self.tables.arrays())
 
+    def __call__(self, y):
+        # The arithmetic runs in two compiled loops; the transcendental functions (hypot,
+        # arctan2, exp) stay NumPy calls between them, so every bit is NumPy's.
+        return self.derivative(y, *_rhs_terms(y, self.radius, self.atmosphere.arrays()))
+
 
 class _Extrema:
-    """Growing per-trajectory lists of envelope points (altitude, value)."""
+    """Per-trajectory lists of envelope points: (2, K, capacity) altitude (ft) and value."""
 
     def __init__(self, k):
         self.count = np.zeros(k, dtype=np.int64)
-        self.altitude = np.full((k, _EXTREMA_CAPACITY), np.nan)
-        self.value = np.full((k, _EXTREMA_CAPACITY), np.nan)
+        self.data = np.full((2, k, _EXTREMA_CAPACITY), np.nan)
 
-    def add(self, mask, altitude, value):
-        idx = np.flatnonzero(mask)
-        if idx.size == 0:
-            return
-        if self.count[idx].max() >= self.altitude.shape[1]:
-            extra = np.full((self.count.size, self.altitude.shape[1]), np.nan)
-            self.altitude = np.hstack([self.altitude, extra])
-            self.value = np.hstack([self.value, extra.copy()])
-        self.altitude[idx, self.count[idx]] = altitude[idx]
-        self.value[idx, self.count[idx]] = value[idx]
-        self.count[idx] += 1
+    def make_room(self, largest):
+        """Double the capacity if a run's list may be full after the next step."""
+        if largest >= self.data.shape[2]:
+            self.data = np.concatenate([self.data, np.full_like(self.data, np.nan)], axis=2)
 
     def points(self, j):
         n = self.count[j]
-        return self.altitude[j, :n].copy(), self.value[j, :n].copy()
+        return self.data[0, j, :n].copy(), self.data[1, j, :n].copy()
 
 
 def run_batch(cases, *, step_s: float = DEFAULT_STEP_S, floor_ft: float = 0.0,
@@ -346,75 +347,47 @@ def run_batch(cases, *, step_s: float = DEFAULT_STEP_S, floor_ft: float = 0.0,
     thresholds = np.asarray(thresholds_deg, dtype=float)
 
     active = np.ones(k, dtype=bool)
-    status = np.array(["time limit"] * k, dtype=object)
+    status = np.full(k, _kernels.TIME_LIMIT, dtype=np.int64)
     final_t = np.full(k, np.nan)
     final_h = np.full(k, np.nan)
     t = np.zeros(k)
+    t_prev = np.zeros(k)
     h = np.full(k, h_fast)
     maxima, minima = _Extrema(k), _Extrema(k)
     series = _Series(k, int(duration_s / coarse_step_s) + 3)
     exposure = np.full((thresholds.size, k), np.nan)
     altitude, alpha, speed, density, temperature, sound = model.flight(y)
     max_alpha = alpha.copy()
-    prev = [(altitude.copy(), alpha.copy()), None]   # samples n-1 and n-2
+    h1, a1 = altitude.copy(), alpha.copy()          # sample n-1
+    h0, a0 = np.full(k, np.nan), np.full(k, np.nan)  # sample n-2 (from the second step)
     series.add(active, (t, altitude, alpha, speed, density, temperature, sound))
     next_sample = np.full(k, coarse_step_s)
     for i, angle in enumerate(thresholds):
         exposure[i] = np.where(alpha > angle, altitude / FT, np.nan)
-    for _ in range(int(math.ceil(duration_s / h_fast))):
-        k1 = model(y)
-        k2 = model(y + 0.5 * h * k1)
-        k3 = model(y + 0.5 * h * k2)
-        k4 = model(y + h * k3)
-        y_new = y + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-        bad = ~np.all(np.isfinite(y_new), axis=0) & active
-        status[bad] = "non-finite"
-        final_t[bad] = t[bad]
-        final_h[bad] = prev[0][0][bad] / FT
-        active &= ~bad
-        y = np.where(active, y_new, y)
-        t_prev = t
-        t = np.where(active, t + h, t)
-        altitude, alpha, speed, density, temperature, sound = model.flight(y)
-        left = active & (alpha > model.tables.alpha_max + 1e-9)
-        landed = active & (altitude <= floor_m) | (active & (t > duration_s))
-        for mask, label in ((left, "left table"), (active & (altitude <= floor_m), "ground")):
-            status[mask] = label
-        ended = left | landed
-        if ended.any():
-            h_prev = prev[0][0]
-            drop = np.where(h_prev - altitude != 0, h_prev - altitude, 1.0)
-            frac = np.clip(np.where(altitude <= floor_m, (h_prev - floor_m) / drop, 1.0),
-                           0.0, 1.0)
-            final_t[ended] = (t_prev + frac * h)[ended]
-            final_h[ended] = np.where(altitude <= floor_m, floor_m, altitude)[ended] / FT
-        live = active & ~left      # the landing step still counts for the envelope
-        max_alpha = np.where(live, np.maximum(max_alpha, alpha), max_alpha)
-        for i, angle in enumerate(thresholds):
-            exposure[i] = np.where(live & (alpha > angle), altitude / FT, exposure[i])
-        if prev[1] is not None:
-            (h1, a1), (h0, a0) = prev
-            rising, falling = a1 - a0 > 0.0, alpha - a1 > 0.0
-            peak = live & rising & ~falling
-            trough = live & ~rising & (a1 - a0 < 0.0) & (alpha - a1 >= 0.0)
-            if peak.any() or trough.any():
-                denom = a0 - 2.0 * a1 + alpha
-                shift = np.where(denom != 0.0, 0.5 * (a0 - alpha) / np.where(
-                    denom != 0.0, denom, 1.0), 0.0)
-                shift = np.clip(shift, -1.0, 1.0)
-                value = a1 - 0.25 * (a0 - alpha) * shift
-                position = h1 + shift * (altitude - h0) / 2.0
-                maxima.add(peak, position / FT, value)
-                minima.add(trough, position / FT, value)
-        prev = [(altitude, alpha), prev[0]]
-        due = live & ((t >= next_sample - 1e-9) | ended)
-        if due.any():
-            series.add(due, (t, altitude, alpha, speed, density, temperature, sound))
-            next_sample = np.where(due, next_sample + coarse_step_s, next_sample)
-        active &= ~ended
-        h = np.where(altitude < slow_m, h_slow, h)
-        if not active.any():
+    radius, air = model.radius, model.atmosphere.arrays()
+    limits = (float(model.tables.alpha_max + 1e-9), float(floor_m), float(duration_s),
+              float(coarse_step_s), float(slow_m), h_slow, float(FT))
+    for step in range(int(math.ceil(duration_s / h_fast))):
+        # the arithmetic runs in compiled loops, in the NumPy form's order (kept in
+        # benchmarks/bench_batch.py); hypot, arctan2, degrees and exp stay NumPy calls
+        k1 = model.derivative(y, *_kernels.rhs_terms(y, radius, air))
+        k2 = model.derivative(*_kernels.stage_terms(y, k1, h, 0.5, radius, air))
+        k3 = model.derivative(*_kernels.stage_terms(y, k2, h, 0.5, radius, air))
+        k4 = model.derivative(*_kernels.stage_terms(y, k3, h, 1.0, radius, air))
+        terms = _kernels.advance(y, k1, k2, k3, k4, h, t, t_prev, active, status, final_t,
+                                 final_h, h1, float(FT), radius, air)
+        altitude, alpha, speed, density, temperature, sound = model.air_data(*terms)
+        n_active, most_points, most_samples = _kernels.bookkeep(
+            step > 0, altitude, alpha, speed, density, temperature, sound, t, t_prev, h,
+            active, status, final_t, final_h, max_alpha, exposure, thresholds, h1, a1, h0,
+            a0, maxima.data, maxima.count, minima.data, minima.count, series.data,
+            series.count, next_sample, limits)
+        if n_active == 0:
             break
+        maxima.make_room(most_points)
+        minima.make_room(most_points)
+        series.make_room(most_samples)
+    status = np.array([STATUS[code] for code in status], dtype=object)
     return [_record(j, status, series, maxima, minima, max_alpha, exposure, thresholds,
                     final_t, final_h) for j in range(k)]
 
@@ -430,11 +403,15 @@ class _Series:
         idx = np.flatnonzero(mask)
         if idx.size == 0:
             return
-        if self.count[idx].max() >= self.data.shape[2]:
-            self.data = np.concatenate([self.data, np.full_like(self.data, np.nan)], axis=2)
+        self.make_room(self.count[idx].max())
         for row, column in enumerate(columns):
             self.data[row, idx, self.count[idx]] = column[idx]
         self.count[idx] += 1
+
+    def make_room(self, largest):
+        """Double the capacity if a run's history may be full after the next step."""
+        if largest >= self.data.shape[2]:
+            self.data = np.concatenate([self.data, np.full_like(self.data, np.nan)], axis=2)
 
     def of(self, j):
         return self.data[:, j, :self.count[j]]

@@ -22,7 +22,8 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["flight_terms", "rhs_terms", "rhs"]
+__all__ = ["flight_terms", "rhs_terms", "rhs", "stage_terms", "advance", "bookkeep",
+           "TIME_LIMIT", "NON_FINITE", "LEFT_TABLE", "GROUND"]
 
 
 @numba.njit(cache=True, inline="always")
@@ -166,3 +167,159 @@ def rhs(y, u, v, w, cross, alpha_deg, density, sound, gm, parameters, tables):
         dy[11, j] = (-arm * fz + damping * q - h_spin * r) * inv_it
         dy[12, j] = (arm * fy + damping * r + h_spin * q) * inv_it
     return dy
+
+
+# -- the integrator's per-step work (run_batch's loop) ----------------------------------------
+#
+# Status codes of the runs inside the loop (mapped back to batch.STATUS at the end).
+TIME_LIMIT, NON_FINITE, LEFT_TABLE, GROUND = 0, 1, 2, 3
+
+
+@numba.njit(cache=True, inline="always")
+def _clip(x, lo, hi):
+    """np.clip(x, lo, hi) for numbers, NaN propagating."""
+    if not (x == x):
+        return x
+    return _clamp(x, lo, hi)
+
+
+@numba.njit(cache=True)
+def stage_terms(y, k, h, factor, radius, atmosphere):
+    """A Runge-Kutta stage state ``y + (factor * h) * k`` and its :func:`rhs_terms`.
+
+    ``h`` (K,) is each run's step; ``factor`` 0.5 or 1.0 (``y + 0.5 * h * k1`` in NumPy is
+    ``y + (0.5 * h) * k1``; ``1.0 * h`` is ``h`` exactly). Returns the stage state (13, K)
+    and u, v, w, ln(density), speed of sound.
+    """
+    n, m = y.shape
+    ys = np.empty_like(y)
+    for j in range(m):
+        c = factor * h[j]
+        for row in range(n):
+            ys[row, j] = y[row, j] + c * k[row, j]
+    out = np.empty((5, m))
+    for j in range(m):
+        _, out[0, j], out[1, j], out[2, j], _, out[3, j], out[4, j] = _terms(
+            ys, j, radius, atmosphere)
+    return ys, out[0], out[1], out[2], out[3], out[4]
+
+
+@numba.njit(cache=True)
+def advance(y, k1, k2, k3, k4, h, t, t_prev, active, status, final_t, final_h, h1, ft,
+            radius, atmosphere):
+    """The RK4 step's combination, the finiteness check and the flight terms of the new state.
+
+    For each run, in NumPy's order: ``y_new = y + (h / 6) * (((k1 + 2 k2) + 2 k3) + k4)``; an
+    active run with a non-finite ``y_new`` ends ("non-finite", time ``t``, altitude ``h1``,
+    the previous sample's, in ft); an active run takes ``y_new`` and ``t + h`` (``t_prev``
+    keeps ``t``). Updates ``y``, ``t``, ``t_prev``, ``active``, ``status``, ``final_t``,
+    ``final_h`` in place; returns :func:`flight_terms` of the new ``y``.
+    """
+    n, m = y.shape
+    y_new = np.empty(n)
+    for j in range(m):
+        c = h[j] / 6.0
+        finite = True
+        for row in range(n):
+            s = ((k1[row, j] + 2.0 * k2[row, j]) + 2.0 * k3[row, j]) + k4[row, j]
+            y_new[row] = y[row, j] + c * s
+            if not np.isfinite(y_new[row]):
+                finite = False
+        t_prev[j] = t[j]
+        if active[j] and not finite:
+            status[j] = NON_FINITE
+            final_t[j] = t[j]
+            final_h[j] = h1[j] / ft
+            active[j] = False
+        if active[j]:
+            for row in range(n):
+                y[row, j] = y_new[row]
+            t[j] = t[j] + h[j]
+    return flight_terms(y, radius, atmosphere)
+
+
+@numba.njit(cache=True)
+def bookkeep(have_prev2, altitude, alpha, speed, density, temperature, sound, t, t_prev, h,
+             active, status, final_t, final_h, max_alpha, exposure, thresholds, h1, a1, h0,
+             a0, maxima, maxima_n, minima, minima_n, series, series_n, next_sample,
+             limits):
+    """Endings, envelope, exposure and coarse samples of one step, run by run (in place).
+
+    The NumPy form's masks element by element: a run leaves the table above the table's
+    last angle, lands at or below the floor (time and altitude interpolated to the floor),
+    or reaches the time limit; peaks and troughs of the total angle between the samples
+    n-2 (``h0``, ``a0``), n-1 (``h1``, ``a1``) and n (from ``have_prev2``) are refined by a
+    parabola and appended to ``maxima``/``minima`` (2, K, capacity: altitude ft, deg);
+    coarse samples go to ``series`` (7, K, capacity). ``limits``: table's angle limit (deg),
+    floor (m), time limit (s), coarse step (s), slow-step altitude (m), slow step (s), ft (m).
+    The caller keeps every count below the capacity (at most one append per step each).
+
+    Returns
+    -------
+    tuple of int
+        Active runs left, largest envelope count, largest coarse count.
+    """
+    alpha_limit, floor_m, duration_s, coarse_step_s, slow_m, h_slow, ft = limits
+    m = altitude.shape[0]
+    n_active = 0
+    for j in range(m):
+        alt, alp, was_active = altitude[j], alpha[j], active[j]
+        left = was_active and alp > alpha_limit
+        ground = was_active and alt <= floor_m
+        ended = left or ground or (was_active and t[j] > duration_s)
+        if left:
+            status[j] = LEFT_TABLE
+        if ground:
+            status[j] = GROUND
+        if ended:
+            h_prev = h1[j]
+            diff = h_prev - alt
+            drop = diff if diff != 0 else 1.0
+            frac = _clip((h_prev - floor_m) / drop if alt <= floor_m else 1.0, 0.0, 1.0)
+            final_t[j] = t_prev[j] + frac * h[j]
+            final_h[j] = (floor_m if alt <= floor_m else alt) / ft
+        live = was_active and not left
+        if live:
+            ma = max_alpha[j]
+            if not (ma == ma and alp == alp):
+                max_alpha[j] = math.nan
+            else:
+                max_alpha[j] = ma if ma >= alp else alp
+            for i in range(thresholds.shape[0]):
+                if alp > thresholds[i]:
+                    exposure[i, j] = alt / ft
+        if live and have_prev2:
+            pa1, pa0 = a1[j], a0[j]
+            rising, falling = pa1 - pa0 > 0.0, alp - pa1 > 0.0
+            peak = rising and not falling
+            trough = (not rising) and (pa1 - pa0 < 0.0) and (alp - pa1 >= 0.0)
+            if peak or trough:
+                denom = (pa0 - 2.0 * pa1) + alp
+                shift = (0.5 * (pa0 - alp)) / denom if denom != 0.0 else 0.0
+                shift = _clip(shift, -1.0, 1.0)
+                value = pa1 - (0.25 * (pa0 - alp)) * shift
+                position = h1[j] + (shift * (alt - h0[j])) / 2.0
+                if peak:
+                    c = maxima_n[j]
+                    maxima[0, j, c], maxima[1, j, c] = position / ft, value
+                    maxima_n[j] = c + 1
+                if trough:
+                    c = minima_n[j]
+                    minima[0, j, c], minima[1, j, c] = position / ft, value
+                    minima_n[j] = c + 1
+        h0[j], a0[j] = h1[j], a1[j]
+        h1[j], a1[j] = alt, alp
+        if live and (t[j] >= next_sample[j] - 1e-9 or ended):
+            c = series_n[j]
+            series[0, j, c], series[1, j, c], series[2, j, c] = t[j], alt, alp
+            series[3, j, c], series[4, j, c] = speed[j], density[j]
+            series[5, j, c], series[6, j, c] = temperature[j], sound[j]
+            series_n[j] = c + 1
+            next_sample[j] = next_sample[j] + coarse_step_s
+        if ended:
+            active[j] = False
+        if alt < slow_m:
+            h[j] = h_slow
+        if active[j]:
+            n_active += 1
+    return n_active, max(maxima_n.max(), minima_n.max()), series_n.max()
