@@ -9,10 +9,18 @@ result is the same double. The transcendental functions (``hypot``, ``arctan2``,
 are not here: NumPy evaluates them between the loops, because its SIMD implementations
 may differ from the C library's that Numba would call in the last bit.
 
-Each function takes the state ``y`` of shape (13, K) (SI, see
+The right-hand-side functions take the state ``y`` of shape (13, K) (SI, see
 :mod:`trailblazer.motion.integrate`) and the tables of
 :class:`~trailblazer.note.study.batch._Atmosphere` and ``_Tables``, packed as tuples.
 A non-finite input gives NaN outputs (the batch then ends that run as "non-finite").
+
+The integrator's own per-step work is here too (:func:`stage_terms`, :func:`advance`,
+:func:`bookkeep`): the Runge-Kutta stage states, the step's combination and finiteness
+check, and the endings, envelope points, exposure altitudes and coarse samples, run by run
+in the order of the NumPy form they replaced (kept in ``benchmarks/bench_batch.py``, which
+hashes every record of notebook 11's study against it; ``tests/test_study_batch.py``
+compares a mixed batch byte for byte). NumPy's ``np.maximum`` and ``np.clip`` propagate
+NaN; so do the loops.
 """
 
 from __future__ import annotations
