@@ -3,7 +3,7 @@
 Plain script (no asserts on time)::
 
     python benchmarks/bench_engine.py                      # compare with the reference
-    python benchmarks/bench_engine.py --old-root /work/main   # also time an old checkout
+    python benchmarks/bench_engine.py --old-root ../old-checkout  # also time an old one
     python benchmarks/bench_engine.py --primitives         # also the kernels' pieces
     python benchmarks/bench_engine.py --write-reference    # only from unmodified code
 

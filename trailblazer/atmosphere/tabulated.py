@@ -35,6 +35,7 @@ __all__ = [
     "Exponential",
     "ambient",
     "ambient_density_and_sound",
+    "is_plain_tabulated",
     "atmosphere_by_name",
 ]
 
@@ -265,6 +266,15 @@ def _held_altitude(atmosphere, altitude_m):
     return altitude_m
 
 
+def is_plain_tabulated(atmosphere) -> bool:
+    """Whether ``atmosphere`` is a :class:`TabulatedAtmosphere` whose call is not overridden.
+
+    Such an atmosphere is its tables alone, which the fast paths of the equations of motion
+    (:meth:`TabulatedAtmosphere.density_and_sound`, the compiled right-hand side) read.
+    """
+    return type(atmosphere).__call__ is TabulatedAtmosphere.__call__
+
+
 def ambient_density_and_sound(atmosphere, altitude_m):
     """Density (kg/m^3) and speed of sound (m/s) of :func:`ambient`, as two floats.
 
@@ -273,7 +283,7 @@ def ambient_density_and_sound(atmosphere, altitude_m):
     (:meth:`TabulatedAtmosphere.density_and_sound`).
     """
     altitude_m = _held_altitude(atmosphere, altitude_m)
-    if type(atmosphere).__call__ is TabulatedAtmosphere.__call__:
+    if is_plain_tabulated(atmosphere):
         return atmosphere.density_and_sound(altitude_m)
     air = atmosphere(altitude_m)
     return air.density_kg_m3, air.speed_of_sound_m_s

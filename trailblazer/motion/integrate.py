@@ -27,10 +27,10 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from trailblazer.atmosphere.tabulated import (
-    TabulatedAtmosphere,
     Vacuum,
     ambient,
     ambient_density_and_sound,
+    is_plain_tabulated,
 )
 from trailblazer.motion import rigidbody
 from trailblazer.motion.aero import AxisymmetricTableAero, Drag, NoAero, RateDamping
@@ -344,11 +344,10 @@ def _air_relative(planet, time_s, y, state, wind):
     we = planet.rotation_rate_rad_s
     omega_air_body = (state[10] - we * c[6], state[11] - we * c[7],
                       state[12] - we * c[8])                          # w - C^T (0, 0, we)
+    v_air = np.array([vx + we * ry, vy - we * rx, vz])               # v - omega_e x r
     if wind is None:
-        v_air = np.array([vx + we * ry, vy - we * rx, vz])           # v - omega_e x r
         altitude = _altitude(planet, time_s, state)
         return (c_bi.T @ v_air).tolist(), omega_air_body, c_bi, altitude
-    v_air = np.array([vx + we * ry, vy - we * rx, vz])
     angle = we * time_s
     cs, sn = math.cos(angle), math.sin(angle)
     r_ecef = (cs * rx + sn * ry, -sn * rx + cs * ry, rz)
@@ -435,7 +434,7 @@ def _compiled(sim: Simulation):
     """
     if not (type(sim.aero) is AxisymmetricTableAero and sim.aero.mach is None
             and sim.wind is None and sim.planet.flattening == 0.0
-            and type(sim.atmosphere).__call__ is TabulatedAtmosphere.__call__):
+            and is_plain_tabulated(sim.atmosphere)):
         return None
     from trailblazer.motion import kernels
 

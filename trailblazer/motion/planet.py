@@ -168,23 +168,25 @@ def gravity_components(planet: Planet, x, y, z):
     return fxy * x, fxy * y, k * z * (1.0 + c * (3.0 - zz))
 
 
-def _sphere_height(p, z, radius):
-    """Height above a sphere of the point at distance ``p`` from the axis and height ``z``."""
-    return np.sqrt(p * p + z * z) - radius
+def _sphere_height(p, z, radius, sqrt=np.sqrt):
+    """Height above a sphere of the point at distance ``p`` from the axis and height ``z``.
+
+    ``sqrt`` is ``np.sqrt`` for arrays, ``math.sqrt`` for one point in floats: both are
+    correctly rounded, so the same double.
+    """
+    return sqrt(p * p + z * z) - radius
 
 
 def height_from_ecef(planet: Planet, r) -> float:
     """Height above the ellipsoid (m) of one ECEF position ``r`` (3 numbers, m).
 
     The third output of :func:`geodetic_from_ecef`, the same number; on a sphere without
-    computing the latitude and longitude the equations of motion do not need. (On a sphere
-    this is :func:`_sphere_height` on one point with ``math.sqrt``, which, like ``np.sqrt``,
-    is correctly rounded: the same double; the distance from the axis stays ``np.hypot``.)
+    computing the latitude and longitude the equations of motion do not need (the distance
+    from the axis stays ``np.hypot``, as there).
     """
     if planet.flattening == 0.0:
-        p = float(np.hypot(r[0], r[1]))
-        z = float(r[2])
-        return math.sqrt(p * p + z * z) - planet.equatorial_radius_m
+        return _sphere_height(float(np.hypot(r[0], r[1])), float(r[2]),
+                              planet.equatorial_radius_m, sqrt=math.sqrt)
     return float(geodetic_from_ecef(planet, r)[2])
 
 
