@@ -6,9 +6,12 @@ model 2 (p. 4). Two afterbodies were tested (Fig. 3, p. 4): a scale rocket-exhau
 a flared-skirt antenna encircling it.
 
 What is read, decoded and assumed is recorded in ``data/models.csv``,
-``data/afterbodies.csv`` and ``data/table1.csv``: the full-scale base diameter and every
-afterbody dimension are assumptions (the note's figures are lost); see the book page
-"Assumptions and reconstruction". The files are read on first use, not at import.
+``data/afterbodies.csv``, ``data/table1.csv`` and the register of readings
+``data/reconstruction.csv``: the full-scale base diameter and every afterbody dimension are
+assumptions (the note's figures are lost); see the book page "Assumptions and
+reconstruction". The antenna's lip radius and the reading of the 19.8-deg boundary angle are
+the register's primary readings, the only place they are chosen, and the skirt length
+follows from them (:func:`antenna`). The files are read on first use, not at import.
 Full-scale lengths are in ft, model-scale lengths in inches.
 """
 
@@ -17,9 +20,16 @@ from __future__ import annotations
 import functools
 
 from trailblazer.geometry.mesh import TriMesh, revolve
-from trailblazer.geometry.shapes import Configuration, FlaredSkirt, Nozzle, SphereCone
+from trailblazer.geometry.shapes import (
+    Configuration,
+    FlaredSkirt,
+    Nozzle,
+    SphereCone,
+    skirt_length_for_boundary_angle,
+)
+from trailblazer.note.conditions import physical_boundary_angle_deg
 from trailblazer.note.data import load_values
-from trailblazer.validate import check_choice, check_greater
+from trailblazer.validate import check_choice, check_greater, check_open_interval
 
 __all__ = [
     "MODELS",
@@ -30,6 +40,8 @@ __all__ = [
     "NOZZLE",  # noqa: F822 (module __getattr__)
     "ANTENNA",  # noqa: F822 (module __getattr__)
     "FULL_SCALE_BASE_DIAMETER_FT",  # noqa: F822 (module __getattr__)
+    "BOUNDARY_READINGS",
+    "antenna",
     "body",
     "configuration",
     "configuration_mesh",
@@ -41,6 +53,8 @@ __all__ = [
 MODELS = ("model1", "model2")
 CONFIGURATIONS = ("body", "nozzle", "nozzle_antenna")
 SCALES = ("full", "0.117", "0.102")
+#: Readings of the 19.8-deg boundary angle (``boundary_reading`` of the register).
+BOUNDARY_READINGS = ("axis", "cone")
 
 _LAZY = ("MODEL1", "MODEL2", "NOZZLE", "ANTENNA", "FULL_SCALE_BASE_DIAMETER_FT")
 
@@ -69,11 +83,49 @@ def _instances() -> dict:
         "NOZZLE": Nozzle(after["nozzle.root_radius_over_base_radius"],
                          after["nozzle.exit_radius_over_base_radius"],
                          after["nozzle.length_over_base_diameter"]),
-        "ANTENNA": FlaredSkirt(after["antenna.root_radius_over_base_radius"],
-                               after["antenna.lip_radius_over_base_radius"],
-                               after["antenna.length_over_base_diameter"],
-                               after["antenna.wall_thickness_over_base_diameter"]),
+        "ANTENNA": antenna(),
     }
+
+
+def _primary(parameter: str):
+    # the register is the one place a primary reading is chosen
+    from trailblazer.note.study.register import primary_point
+    return primary_point()[parameter]
+
+
+def primary_lip_radius_over_base_radius() -> float:
+    """The antenna lip radius / R of the register's primary ``lip_radius`` reading."""
+    from trailblazer.note.study.register import reading_value
+    return reading_value("lip_radius", _primary("lip_radius"))
+
+
+def antenna(reading: str | None = None,
+            lip_radius_over_base_radius: float | None = None) -> FlaredSkirt:
+    """The flared-skirt antenna under a reading of the 19.8-deg boundary angle.
+
+    Skirt length l / D = (1 - r_lip / R) / (2 tan(beta)) with beta = 19.8 deg under the
+    ``axis`` reading (19.8 deg is the angle of attack at which a free-stream line grazing the
+    base shoulder reaches the lip: pp. 1, 6, 8) and beta = 19.8 - 9.0 deg under the ``cone``
+    reading (a flow turn measured from the cone surface, p. 5). Root radius and wall
+    thickness are the assumed values of ``data/afterbodies.csv``.
+
+    Parameters
+    ----------
+    reading : {"axis", "cone"}, optional
+        Default: the register's primary ``boundary_reading``.
+    lip_radius_over_base_radius : float, optional
+        r_lip / R in (0, 1). Default: the register's primary ``lip_radius``.
+    """
+    reading = _primary("boundary_reading") if reading is None else reading
+    check_choice("reading", reading, BOUNDARY_READINGS)
+    lip = (primary_lip_radius_over_base_radius() if lip_radius_over_base_radius is None
+           else lip_radius_over_base_radius)
+    lip = check_open_interval("lip_radius_over_base_radius", lip, 0, 1)
+    after = load_values("afterbodies")
+    half_angle = _models()["model1.half_angle_deg"] if reading == "cone" else 0.0
+    length = skirt_length_for_boundary_angle(physical_boundary_angle_deg(), half_angle, lip)
+    return FlaredSkirt(after["antenna.root_radius_over_base_radius"], float(lip), length,
+                       after["antenna.wall_thickness_over_base_diameter"])
 
 
 def __getattr__(name):

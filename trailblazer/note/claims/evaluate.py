@@ -47,6 +47,8 @@ from pathlib import Path
 from trailblazer.note.claims.register import (
     ALLOWED,
     GROUPS,
+    KIND_TITLES,
+    KINDS,
     OWN_RESULTS,
     REGISTER,
     VERDICTS,
@@ -452,6 +454,7 @@ def _row(result: ClaimResult, sensitivity: dict) -> dict:
         "page": claim.page,
         "section": claim.section,
         "basis": claim.basis,
+        "kind": claim.kind,
         "group": claim.group,
         "quantity": claim.quantity,
         "unit": claim.unit,
@@ -478,17 +481,32 @@ def _row(result: ClaimResult, sensitivity: dict) -> dict:
 
 
 def headline(card: dict) -> str:
-    """The ReScience-style headline: "N of M checkable claims reproduced", the rest apart."""
-    return headline_from_groups(card["groups"])
+    """The headline: reproduced claims by kind (numeric agreements first), the rest apart."""
+    return headline_from_groups(card["groups"], card["kinds"])
 
 
-def headline_from_groups(groups: dict) -> str:
-    """The headline from verdict counts per group (``{"checked": {"reproduced": N, ...}}``)."""
+def _kind_counts(pairs) -> dict:
+    """``{kind: {"reproduced": n, "checkable": n}}`` of checked claims from (claim, verdict)."""
+    kinds = {kind: {"reproduced": 0, "checkable": 0} for kind in KINDS}
+    for claim, verdict in pairs:
+        if claim.group == "checked" and claim.kind:
+            kinds[claim.kind]["checkable"] += 1
+            kinds[claim.kind]["reproduced"] += verdict == "reproduced"
+    return kinds
+
+
+def headline_from_groups(groups: dict, kinds: dict) -> str:
+    """The headline from verdict counts per group (``{"checked": {"reproduced": N, ...}}``)
+    and reproduced / checkable counts per kind of the checked claims (:func:`_kind_counts`).
+    """
     checked = groups["checked"]
     consistency = groups["consistency"]
     unreproducible = groups["unreproducible"]
-    text = (f"{checked.get('reproduced', 0)} of {sum(checked.values())} checkable claims "
-            f"reproduced; {checked.get('reading_dependent', 0)} reading-dependent, "
+    by_kind = ", ".join(f"{kinds[k]['reproduced']} of {kinds[k]['checkable']} {KIND_TITLES[k]}"
+                        for k in KINDS if kinds[k]["checkable"])
+    text = (f"{by_kind} reproduced ({checked.get('reproduced', 0)} of "
+            f"{sum(checked.values())} checkable claims); "
+            f"{checked.get('reading_dependent', 0)} reading-dependent, "
             f"{checked.get('not_reproduced', 0)} not reproduced, "
             f"{checked.get('not_attempted', 0)} not attempted")
     if checked.get("invalid"):
@@ -507,9 +525,10 @@ def headline_from_groups(groups: dict) -> str:
 def expected_headline(register: Path | str | None = None) -> str:
     """The headline the register's expected verdicts give (the README quotes it)."""
     groups = {group: {verdict: 0 for verdict in verdicts} for group, verdicts in GROUPS.items()}
-    for claim in load_claims(register):
+    claims = load_claims(register)
+    for claim in claims:
         groups[claim.group][claim.expected_verdict] += 1
-    return headline_from_groups(groups)
+    return headline_from_groups(groups, _kind_counts((c, c.expected_verdict) for c in claims))
 
 
 def scorecard(results_dir: Path | str, register: Path | str | None = None) -> dict:
@@ -578,11 +597,13 @@ def scorecard(results_dir: Path | str, register: Path | str | None = None) -> di
         "unreadable": unreadable,
         "sensitivity_problems": problems,
         "claims": [_row(r, s) for r, s in evaluated],
+        "kinds": _kind_counts((r.claim, r.verdict) for r, _ in evaluated),
     }
     checked = groups["checked"]
     card["headline"] = {
         "reproduced": checked["reproduced"],
         "checkable": sum(checked.values()),
+        "by_kind": card["kinds"],
         "text": headline(card),
     }
     return card

@@ -77,6 +77,12 @@ Register columns
     a key ``<stem>:<dotted.key>`` where the reconstruction study may put this claim's
     sensitivity (:mod:`~trailblazer.note.claims.evaluate` documents the entry's format);
     absent from the build means "not studied".
+``kind``
+    what sort of check a row with a result is (:data:`KINDS`): ``numeric`` (a number agrees
+    within a tolerance), ``bound`` (a bound or inequality holds), ``sign_or_existence`` (a
+    sign, an ordering or the existence of a feature such as a trim) or ``absence`` ("the
+    theory does not predict X": a feature is absent). Empty for ``lost`` and
+    ``not_attempted`` rows. The headline counts reproduced claims by kind, numeric first.
 ``basis``
     what our number is: ``computed``, ``input``, ``decode``, ``circular``, ``bound`` or
     ``lost`` (:data:`BASES`); it fixes the verdicts the row may expect (:data:`ALLOWED`).
@@ -136,6 +142,8 @@ __all__ = [
     "OWN_RESULTS",
     "SECTIONS",
     "BASES",
+    "KINDS",
+    "KIND_TITLES",
     "ALLOWED",
     "VERDICTS",
     "GROUPS",
@@ -156,10 +164,16 @@ REGISTER_COLUMNS = (
     "id", "page", "section", "statement", "quantity", "unit",
     "note_value", "note_low", "note_high", "note_text",
     "tolerance", "tolerance_reason", "result_key", "readings", "sensitivity", "basis",
-    "expected_verdict", "reason", "ocr_tokens", "method", "confidence",
+    "expected_verdict", "reason", "ocr_tokens", "method", "confidence", "kind",
 )
 SECTIONS = ("summary", "introduction", "symbols", "apparatus", "theory", "results",
             "dynamics", "concluding")
+
+KINDS = ("numeric", "bound", "sign_or_existence", "absence")
+"""What sort of check a claim is, strongest first (column ``kind``)."""
+KIND_TITLES = {"numeric": "numeric agreements", "bound": "bounds",
+               "sign_or_existence": "signs or existence", "absence": "absences"}
+"""The kinds in words, plural (the headline: "4 of 30 numeric agreements")."""
 
 CONSISTENCY_BASES = ("input", "decode", "circular", "bound")
 BASES = ("computed", *CONSISTENCY_BASES, "lost")
@@ -274,6 +288,7 @@ class Claim:
     readings: tuple[Reading, ...] = ()
     sensitivity: str = ""
     basis: str = "computed"
+    kind: str = ""
 
     @property
     def group(self) -> str:
@@ -513,6 +528,11 @@ def _claim_from_row(row: dict, name: str) -> Claim:
     if expected == "reading_dependent" and len(readings) < 2:
         fail("readings", "a 'reading_dependent' row needs two or more readings "
              "('label = <stem>:<key>; label = <stem>:<key>')")
+    kind = row["kind"]
+    if key and kind not in KINDS:
+        fail("kind", f"{kind!r} is not one of {KINDS} (a row with a result needs a kind)")
+    if not key and kind:
+        fail("kind", f"a row without a result has no kind, got {kind!r}")
     sensitivity = row["sensitivity"]
     if sensitivity and not _KEY.fullmatch(sensitivity):
         fail("sensitivity", f"{sensitivity!r} is not '<stem>:<dotted.key>'")
@@ -527,7 +547,7 @@ def _claim_from_row(row: dict, name: str) -> Claim:
         terms=tuple(k for _, k in terms), signs=tuple(s for s, _ in terms),
         expected_verdict=expected, reason=row["reason"], ocr_tokens=row["ocr_tokens"],
         method=row["method"], confidence=confidence, row=row["_line"], readings=readings,
-        sensitivity=sensitivity, basis=basis)
+        sensitivity=sensitivity, basis=basis, kind=kind)
 
 
 def load_claims(register: Path | str | None = None) -> list[Claim]:

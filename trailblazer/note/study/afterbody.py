@@ -10,11 +10,12 @@ physical boundary angle of about 19.8 deg (pp. 1, 5, 6, 8, 10). The register
   the free stream first reaches the lip at 19.8 - 9.0 = 10.8 deg.
 
 Either way the skirt length follows from the lip radius (closed form,
-:func:`trailblazer.geometry.shapes.skirt_length_for_boundary_angle`); the skirt root, wall
-thickness and the nozzle are those of ``data/afterbodies.csv``. For each geometry this module
-gives the 0-30 deg table of the motion study and the afterbody numbers the note states: the
-antenna onset, the angle where the moment changes measurably, and the rise and angle of the
-largest normal force (p. 7).
+:func:`trailblazer.note.bodies.antenna`); the skirt root, wall thickness and the nozzle are
+those of ``data/afterbodies.csv``. The register's primary reading and lip radius give the
+antenna of Figs. 5-8 and of every other figure; the others are its sensitivities. For each
+geometry this module gives the 0-30 deg table of the motion study and the afterbody numbers
+the note states: the antenna onset, the angle where the moment changes measurably, and the
+rise and angle of the largest normal force (p. 7).
 """
 
 from __future__ import annotations
@@ -32,18 +33,17 @@ from trailblazer.aero.stability import (
 )
 from trailblazer.flow.gasdynamics import cp_max
 from trailblazer.geometry.mesh import PANEL_MESH, revolve
-from trailblazer.geometry.shapes import Configuration, FlaredSkirt, skirt_length_for_boundary_angle
+from trailblazer.geometry.shapes import Configuration, FlaredSkirt
 from trailblazer.note import bodies, reentry
 from trailblazer.note.aerodynamics import CA_TIE_RTOL, EFFECT_THRESHOLD, SCAN_STEP_DEG
-from trailblazer.note.conditions import medium, physical_boundary_angle_deg
-from trailblazer.note.data import load_values
-from trailblazer.validate import check_choice, check_open_interval
+from trailblazer.note.conditions import medium
+from trailblazer.validate import check_choice
 
 __all__ = ["BOUNDARY_READINGS", "MEASURABLE_DIFFERENCE", "AFTERBODY_MESH", "CA_TIE_RTOL",
            "NEAR_BASE_DEG", "antenna", "configuration", "motion_table", "afterbody_outputs",
            "near_base_outputs"]
 
-BOUNDARY_READINGS = ("axis", "cone")
+BOUNDARY_READINGS = bodies.BOUNDARY_READINGS
 #: A coefficient difference below this is "not measurable" (the threshold of notebook 07).
 MEASURABLE_DIFFERENCE = EFFECT_THRESHOLD
 #: Mesh of the afterbody numbers: that of Figs. 5-8 (notebook 07), so that the cone reading
@@ -58,19 +58,9 @@ NEAR_BASE_DEG = (150.0, 180.0)
 
 
 def antenna(reading: str, lip_radius_over_base_radius: float) -> FlaredSkirt:
-    """The flared skirt of ``reading`` ("axis" or "cone") with the given lip radius / R.
-
-    Skirt length l / D = (1 - r_lip / R) / (2 tan(beta)), beta = 19.8 deg (axis) or
-    19.8 - theta (cone, theta the 9-deg half angle); root radius and wall thickness from
-    ``data/afterbodies.csv``.
-    """
-    check_choice("reading", reading, BOUNDARY_READINGS)
-    lip = check_open_interval("lip_radius_over_base_radius", lip_radius_over_base_radius, 0, 1)
-    after = load_values("afterbodies")
-    half_angle = bodies.body("model1").half_angle_deg if reading == "cone" else 0.0
-    length = skirt_length_for_boundary_angle(physical_boundary_angle_deg(), half_angle, lip)
-    return FlaredSkirt(after["antenna.root_radius_over_base_radius"], float(lip), length,
-                       after["antenna.wall_thickness_over_base_diameter"])
+    """The flared skirt of ``reading`` ("axis" or "cone") with the given lip radius / R
+    (:func:`trailblazer.note.bodies.antenna`, which also gives the primary one)."""
+    return bodies.antenna(reading, lip_radius_over_base_radius)
 
 
 def configuration(model: str, reading: str | None = None,

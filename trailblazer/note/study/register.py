@@ -19,7 +19,8 @@ from dataclasses import dataclass
 from trailblazer.note.data import DataFileError, cell_number, load_value_rows
 
 __all__ = ["Parameter", "parameters", "fact", "primary_point", "point_from_unit", "geometry_label",
-           "point_label", "reading_value", "register_rows", "validate_point"]
+           "point_label", "reading_value", "reading_words", "is_calibrated", "primary_readings",
+           "register_rows", "validate_point"]
 
 _KINDS = ("choice", "range", "fact")
 _REGISTER = "reconstruction"
@@ -140,6 +141,43 @@ def reading_value(parameter: str, reading: str, model: str | None = None) -> flo
         raise DataFileError(f"reconstruction.csv: {len(rows)} rows for {parameter}={reading}"
                             + (f" ({model})" if model else ""))
     return rows[0]["value"]
+
+
+def _reading_rows(parameter: str, reading) -> list:
+    rows = [r for r in register_rows() if r["parameter"] == parameter]
+    if not rows:
+        raise KeyError(f"reconstruction.csv has no parameter {parameter!r}")
+    if rows[0]["kind"] == "range":
+        return rows[:1]
+    return [r for r in rows if r["reading"] == reading]
+
+
+def reading_words(parameter: str, reading) -> str:
+    """The register's words for one reading (a range: the words of its argued row, with the
+    value when it is not the primary one), ``"calibrated"`` appended where it applies."""
+    rows = _reading_rows(parameter, reading)
+    if not rows:
+        raise KeyError(f"reconstruction.csv: {parameter} has no reading {reading!r}")
+    words = rows[0]["words"] or f"{parameter} = {reading}"
+    if rows[0]["kind"] == "range" and float(reading) != rows[0]["value"]:
+        words = f"{parameter} = {float(reading):g} {rows[0]['unit']}"
+    return words
+
+
+def is_calibrated(parameter: str, reading) -> bool:
+    """True when the register marks the reading as motivated by a fit (column calibrated)."""
+    return any(r["calibrated"] == "yes" for r in _reading_rows(parameter, reading))
+
+
+def primary_readings(model: str | None = None) -> list[tuple[str, str, str]]:
+    """``(parameter, primary reading, words)`` of every parameter (of ``model`` when given)."""
+    out = []
+    for p in parameters():
+        if model is not None and p.applies_to not in (model, "both"):
+            continue
+        reading = f"{p.primary:g}" if p.kind == "range" else p.primary
+        out.append((p.name, reading, reading_words(p.name, p.primary)))
+    return out
 
 
 def primary_point() -> dict:
