@@ -225,10 +225,12 @@ def test_register_quotes_the_notes_stated_numbers(register_claims):
 
 def test_the_summary_sentence_on_the_afterbody_onset_is_a_claim(register_claims):
     # p. 1: "...afterbody effects begin to become measurable corresponds to that predicted by
-    # Newtonian theory" (review, defect 2): present, and judged reading-dependent.
+    # Newtonian theory": present, and, since the skirt is sized from the 19.8 deg of the
+    # primary reading, a circular consistency check that is never counted as reproduced
     summary = [c for c in register_claims if c.section == "summary"]
     assert any("corresponds to that predicted by Newtonian theory" in c.ocr_tokens
-               and c.expected_verdict == "reading_dependent" for c in summary)
+               and c.basis == "circular" and c.expected_verdict == "consistent"
+               for c in summary)
 
 
 def test_rows_without_a_key_are_lost_or_not_attempted(register_claims):
@@ -435,7 +437,7 @@ ONSET_ROW = {"id": "C01", "page": "8", "section": "results", "statement": "onset
              "result_key": "nb:onset", "basis": "computed",
              "sensitivity": "11_reconstruction:sensitivity.C01",
              "expected_verdict": "not_reproduced", "reason": "r", "ocr_tokens": "t",
-             "confidence": "read"}
+             "confidence": "read", "kind": "numeric"}
 
 
 def test_sensitivity_not_studied_without_readings_or_study_entry(tmp_path):
@@ -452,6 +454,15 @@ def test_sensitivity_from_the_reconstruction_study(tmp_path):
     sensitivity = row["sensitivity"]
     assert sensitivity["status"] == "not robust"
     assert sensitivity["text"] == "reproduced only under: axis"
+    # a study label names its readings in the register's words, "calibrated" where marked
+    calibrated = {"sensitivity": {"C01": {"readings": {"primary": 10.8,
+                                                       "cn_reading=ratio": 16.0}}}}
+    row = _card_row(tmp_path, ONSET_ROW, {"nb": {"onset": 10.8},
+                                          "11_reconstruction": calibrated})
+    assert row["sensitivity"]["text"] == (
+        "reproduced only under calibrated readings: CN slope read as theory = 1.50 (1.60) x "
+        "measured (calibrated)")
+    assert row["sensitivity"]["calibrated_holds_under"] == ["cn_reading=ratio"]
     assert sensitivity["holds_under"] == ["axis"] and sensitivity["fails_under"] == ["surface"]
     assert sensitivity["note_inside"] is True
     robust = {"sensitivity": {"C01": {"readings": {"surface": 10.8, "short lip": 12.0}}}}
@@ -494,8 +505,14 @@ def test_headline_counts_never_mix_groups(fake_build, register_claims):
     head = card["headline"]
     assert head["reproduced"] == sum(c.expected_verdict == "reproduced" for c in register_claims)
     assert head["checkable"] == sum(c.basis == "computed" for c in register_claims)
-    assert head["text"].startswith(f"{head['reproduced']} of {head['checkable']} checkable "
-                                   f"claims reproduced")
+    first = head["text"].partition("; ")[0]
+    assert first.endswith(f"reproduced ({head['reproduced']} of {head['checkable']} "
+                          f"checkable claims)")
+    assert first.startswith(f"{head['by_kind']['numeric']['reproduced']} of "
+                            f"{head['by_kind']['numeric']['checkable']} numeric agreements")
+    assert sum(k["checkable"] for k in head["by_kind"].values()) == sum(
+        c.basis == "computed" and bool(c.result_key) for c in register_claims)
+    assert sum(k["reproduced"] for k in head["by_kind"].values()) == head["reproduced"]
     assert head["text"] == claims.expected_headline()
 
 
@@ -509,7 +526,7 @@ def test_scorecard_as_expected_exits_zero_and_writes_json(fake_build, capsys):
     build, _ = fake_build
     assert claims_command(build_dir=build) == 0
     out = capsys.readouterr().out
-    assert "C01" in out and "verdict" in out and "checkable claims reproduced" in out
+    assert "C01" in out and "verdict" in out and "checkable claims)" in out
     card = json.loads((build / "results" / "scorecard.json").read_text())
     assert card["status_counts"]["as_expected"] == card["total"]
     assert [row["id"] for row in card["claims"]] == [c.id for c in claims.load_claims()]
@@ -850,4 +867,5 @@ def test_markdown_scorecard_links_and_badges(fake_build):
     details = claims.markdown_details(card)
     assert len(details.splitlines()) == card["total"]
     assert claims.markdown_headline(card).startswith(
-        f"**{card['headline']['reproduced']} of {card['headline']['checkable']} checkable")
+        f"**{card['headline']['by_kind']['numeric']['reproduced']} of "
+        f"{card['headline']['by_kind']['numeric']['checkable']} numeric agreements")

@@ -87,7 +87,8 @@ def test_assumption_rows_list_every_non_read_value():
     rows = data.assumption_rows()
     keys = {(r["file"], r["key"]) for r in rows}
     assert ("models.csv", "full_scale_base_diameter_in") in keys
-    assert ("afterbodies.csv", "antenna.lip_radius_over_base_radius") in keys
+    assert ("afterbodies.csv", "antenna.root_radius_over_base_radius") in keys
+    assert ("reconstruction.csv", "lip_radius.r0p8") in keys
     assert all(r["confidence"] != "read" for r in rows)
     assert ("models.csv", "model1.bluntness") not in keys
     first = next(r for r in rows if r["key"] == "full_scale_base_diameter_in")

@@ -109,14 +109,14 @@ def test_base_shock_bluntness_order_follows_the_note():
         blunt = fig4.base_shock_bluntness(model, alpha)
         assert blunt["order"] == "body>nozzle_antenna>nozzle"
     # Base first, each effective nose is the flat face meeting the flow over cos(delta*), so
-    # the ratios are the face radii of data/afterbodies.csv: nozzle exit 0.40 R, lip 0.80 R.
+    # the ratios are the face radii: nozzle exit 0.40 R, the primary antenna's lip 0.80 R.
     after = load_values("afterbodies")
     radii = {k: v["effective_nose_radius_over_base_radius"]
              for k, v in fig4.base_shock_bluntness("model1", 180.0).items() if k != "order"}
     assert radii["nozzle"] / radii["body"] == pytest.approx(
         after["nozzle.exit_radius_over_base_radius"], rel=1e-6)
     assert radii["nozzle_antenna"] / radii["body"] == pytest.approx(
-        after["antenna.lip_radius_over_base_radius"], rel=1e-6)
+        bodies.ANTENNA.lip_radius_over_base_radius, rel=1e-6)
 
 
 # --- the shock never crosses the body in any Fig. 4 panel ---------------------------------
@@ -175,11 +175,26 @@ def test_whole_antenna_shielded_at_zero_incidence():
     assert panel.shielded_fraction(mesh, 40.0, "antenna") < 1.0
 
 
+def _half_edge_angle_deg(cfg) -> float:
+    """Ray angle subtended at the base shoulder by half an outline edge (0.01 D) next to the
+    lip along the skirt wall: how far inside the lip the first wetted edge midpoint may lie."""
+    d = cfg.body.base_diameter
+    an = cfg.antenna
+    rise = 0.5 * (an.lip_radius_over_base_radius - an.root_radius_over_base_radius) * d
+    run = an.length_over_base_diameter * d
+    wall = math.atan2(rise, run)                      # skirt wall to the axis, outward
+    to_lip = math.atan2((1 - an.lip_radius_over_base_radius) * 0.5 * d, run)   # inward
+    dist = math.hypot((1 - an.lip_radius_over_base_radius) * 0.5 * d, run)
+    return math.degrees(0.5 * 0.01 * d * math.sin(wall + to_lip) / dist)
+
+
 def test_pitch_plane_shadow_exposes_the_lip_at_the_straight_ray_angle():
     # Straight free-stream rays past the base shoulder reach the skirt lip at
-    # atan((R - r_lip) / l), i.e. the boundary angle measured from the axis.
+    # atan((R - r_lip) / l), i.e. the boundary angle measured from the axis; the outline's
+    # edge midpoints see it up to half an edge later.
     cfg = bodies.configuration("model1", "nozzle_antenna")
     onset = cfg.physical_boundary_angle_deg(reference="axis")
+    late = _half_edge_angle_deg(cfg)
     shape = outline.pitch_plane_outline(cfg)
 
     def exposed(alpha):
@@ -187,7 +202,7 @@ def test_pitch_plane_shadow_exposes_the_lip_at_the_straight_ray_angle():
         return bool(np.any(reg["impact"] & (reg["component"] == "antenna")))
 
     assert not exposed(onset - 0.5)
-    assert exposed(onset + 0.5)
+    assert exposed(onset + 1.05 * late + 0.05)
 
 
 # --- input checks --------------------------------------------------------------------------
@@ -217,9 +232,10 @@ def test_impact_onset_matches_closed_form_and_rejects_bad_bracket():
     cfg = bodies.configuration("model1", "nozzle_antenna")
     shape = outline.pitch_plane_outline(cfg)
     onset = outline.impact_onset_alpha_deg(shape, "antenna", alpha_max_deg=40.0)
-    # Edge midpoints every 0.01 D: the first wetted midpoint lies up to one segment inside
-    # the lip, about 0.25 deg of ray angle at the lip's distance from the shoulder.
-    assert onset == pytest.approx(cfg.physical_boundary_angle_deg(reference="axis"), abs=0.3)
+    # Edge midpoints every 0.01 D: the first wetted midpoint lies up to half an edge inside
+    # the lip, whose ray angle at the lip's distance from the shoulder is the bound
+    exact = cfg.physical_boundary_angle_deg(reference="axis")
+    assert exact <= onset <= exact + 1.05 * _half_edge_angle_deg(cfg)
     with pytest.raises(ValueError, match="alpha_max_deg"):
         outline.impact_onset_alpha_deg(shape, "antenna", alpha_max_deg=5.0)
     with pytest.raises(ValueError, match="component"):

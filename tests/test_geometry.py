@@ -116,8 +116,10 @@ def test_callout_readings():
 
 def test_physical_boundary_angle_and_inverse():
     cfg = bodies.configuration("model1", "nozzle_antenna")
-    # circular by construction: the skirt length was solved for 19.8 deg (data/afterbodies.csv)
-    assert cfg.physical_boundary_angle_deg() == pytest.approx(19.8, abs=0.01)
+    # circular by construction: the skirt length was solved for 19.8 deg taken as an angle of
+    # attack (the register's primary reading), so the cone-surface measure adds the half angle
+    assert cfg.physical_boundary_angle_deg("axis") == pytest.approx(19.8, abs=1e-9)
+    assert cfg.physical_boundary_angle_deg() == pytest.approx(19.8 + 9.0, abs=1e-9)
     # independent geometry: angle of the line shoulder -> lip, plus the 9-deg cone direction
     big_r, length = cfg.body.base_radius, cfg.body.length
     x_lip = length + bodies.ANTENNA.length_over_base_diameter * cfg.body.base_diameter

@@ -17,6 +17,7 @@ import pytest
 from conftest import ROOT
 from pygasflow.solvers import conical_shockwave_solver
 
+from trailblazer.note import bodies
 from trailblazer.note.data import load_values
 
 NOTEBOOK_STEMS = sorted(p.stem for p in (ROOT / "notebooks").glob("*.ipynb"))
@@ -70,10 +71,9 @@ def base_turn_normal_shock_gas_deg(mach: float, half_angle_deg: float, g: float)
 
 
 def lip_shadow_boundary_deg() -> float:
-    """Free-stream ray past the base shoulder to the skirt lip, from data/afterbodies.csv."""
-    after = load_values("afterbodies")
-    rho = after["antenna.lip_radius_over_base_radius"]
-    lam = after["antenna.length_over_base_diameter"]
+    """Free-stream ray past the base shoulder to the skirt lip of the primary antenna."""
+    rho = bodies.ANTENNA.lip_radius_over_base_radius
+    lam = bodies.ANTENNA.length_over_base_diameter
     return math.degrees(math.atan2(0.5 * (1 - rho), lam))
 
 

@@ -45,13 +45,18 @@ def test_primary_reading_repeats_the_project_data():
         "full_scale_base_diameter_in"]
     assert reading_value("base_diameter", "callout_model1_length") == models[
         "alternative_full_scale_base_diameter_in"]
-    assert reading_value("lip_radius", "r0p8") == load_values("afterbodies")[
-        "antenna.lip_radius_over_base_radius"]
+    # the antenna of every figure is the register's primary one (one reading everywhere)
+    primary = primary_point()
+    assert bodies.ANTENNA.lip_radius_over_base_radius == reading_value(
+        "lip_radius", primary["lip_radius"])
+    assert bodies.ANTENNA == afterbody.antenna(primary["boundary_reading"],
+                                               reading_value("lip_radius",
+                                                             primary["lip_radius"]))
 
 
 def test_boundary_readings_give_the_onsets_of_their_geometry():
-    """axis: the free stream reaches the lip at 19.8 deg; cone: at 19.8 - 9 deg; the cone
-    skirt is data/afterbodies.csv's; the axis skirt (R - r) / l = tan(19.8 deg)."""
+    """axis: the free stream reaches the lip at 19.8 deg; cone: at 19.8 - 9 deg; each skirt
+    has (R - r) / l = tan of that angle (closed form)."""
     beta = physical_boundary_angle_deg()
     half = bodies.body("model1").half_angle_deg
     cone = afterbody.configuration("model1", "cone", 0.8)
@@ -62,7 +67,7 @@ def test_boundary_readings_give_the_onsets_of_their_geometry():
     assert axis.physical_boundary_angle_deg("axis") == pytest.approx(
         reading_value("boundary_reading", "axis"), abs=1e-9)
     assert cone.antenna.length_over_base_diameter == pytest.approx(
-        load_values("afterbodies")["antenna.length_over_base_diameter"], abs=1e-6)
+        0.1 / math.tan(math.radians(beta - half)), rel=1e-12)
     assert axis.antenna.length_over_base_diameter == pytest.approx(
         0.1 / math.tan(math.radians(beta)), rel=1e-12)
     assert skirt_length_for_boundary_angle(beta, 0.0, 0.6) == pytest.approx(

@@ -9,9 +9,13 @@ import pytest
 from trailblazer.flow.gasdynamics import cp_max
 from trailblazer.note import bodies, claims
 from trailblazer.note.conditions import medium, physical_boundary_angle_deg
-from trailblazer.note.data import load_values
 from trailblazer.note.study import afterbody, sensitivity, tables
-from trailblazer.note.study.register import geometry_label, parameters
+from trailblazer.note.study.register import (
+    geometry_label,
+    parameters,
+    primary_point,
+    reading_value,
+)
 from trailblazer.note.study.runner import _afterbody_task
 from trailblazer.note.study.statements import STATEMENTS
 
@@ -31,12 +35,12 @@ def geometry():
 def test_base_disk_axial_force_at_180_is_cp_max(fast_build):
     """At 180 deg the base disk faces the flow: |CA| = Cp,max (S = base area), for the body
     alone and with the nozzle (its side lies in the lee); the antenna's skirt takes less.
-    For notebook 07's geometry (cone reading, 0.80 R lip, the same mesh) the study's code
-    repeats notebook 07's own values, computed through its PanelSweep."""
+    For notebook 07's geometry (the register's primary antenna, the same mesh) the study's
+    code repeats notebook 07's own values, computed through its PanelSweep."""
     air = medium("air")
-    after = load_values("afterbodies")
-    out = afterbody.near_base_outputs("model1", "cone",
-                                      after["antenna.lip_radius_over_base_radius"])
+    primary = primary_point()
+    out = afterbody.near_base_outputs("model1", primary["boundary_reading"],
+                                      reading_value("lip_radius", primary["lip_radius"]))
     ca = out["ca_at_180"]
     assert -ca["body"] == pytest.approx(cp_max(air.mach, air.gamma), rel=3e-3)
     assert ca["nozzle"] == pytest.approx(ca["body"], rel=1e-6)

@@ -57,6 +57,7 @@ from trailblazer.note.claims.register import (
     format_number,
     load_claims,
 )
+from trailblazer.note.study.register import label_is_calibrated, label_words
 
 __all__ = [
     "load_results",
@@ -320,9 +321,37 @@ def _sensitivity(claim: Claim, readings: list[dict], entry: dict | None,
         text = f"robust ({len(scored)} reading{'s' if len(scored) > 1 else ''})"
         return base | {"status": "robust", "text": text, "holds_under": good,
                        "fails_under": bad}
-    text = f"{positive.replace('_', ' ')} only under: " + "; ".join(good)
-    return base | {"status": "not robust", "text": text, "holds_under": good,
-                   "fails_under": bad, "main_reading_passes": main_passes}
+    return base | {"status": "not robust", "text": _not_robust_text(positive, good, bad),
+                   "holds_under": good, "fails_under": bad, "main_reading_passes": main_passes,
+                   "calibrated_holds_under": [g for g in good if label_is_calibrated(g)]}
+
+
+#: Longest sensitivity text of the scorecard, characters (the rest is in the JSON).
+TEXT_LIMIT = 120
+
+
+def _not_robust_text(positive: str, good: list, bad: list) -> str:
+    """"reproduced only under: <words>" or "reproduced except under: <words>", whichever
+    lists fewer readings, in the register's words, within about :data:`TEXT_LIMIT`."""
+    word = positive.replace("_", " ")
+    if len(good) <= len(bad):
+        head, labels = f"{word} only under", good
+        if all(label_is_calibrated(g) for g in good):
+            head += " calibrated readings"
+    else:
+        head, labels = f"{word} except under", bad
+    shown, text = [], ""
+    for i, label in enumerate(labels):
+        candidate = f"{head}: " + "; ".join([*shown, label_words(label)])
+        rest = len(labels) - i - 1
+        tail = f" (+{rest} more)" if rest else ""
+        if shown and len(candidate + tail) > TEXT_LIMIT:
+            break
+        shown.append(label_words(label))
+        text = candidate
+    more = len(labels) - len(shown)
+    return text + (f" (+{more} more, {len(good)} of {len(good) + len(bad)} readings pass)"
+                   if more else "")
 
 
 # ---------------------------------------------------------------------------------------

@@ -18,7 +18,14 @@ from trailblazer.note.study.register import parameters, point_label, primary_poi
 from trailblazer.validate import check_greater
 
 __all__ = ["DesignPoint", "problem", "oat_points", "morris_points", "factorial_points",
-           "sobol_points", "allocate"]
+           "two_level_points", "two_level_signs", "GENERATORS", "sobol_points", "allocate"]
+
+#: Generators of the two-level fractional factorials, by number of factors: each generated
+#: factor is the product of the listed base factors (0-based). 2^(7-1) with G = ABCDEF has
+#: resolution VII, 2^(8-2) with G = ABCD, H = ABEF resolution V (defining relation I = ABCDG
+#: = ABEFH = CDEFGH): every main effect and every two-factor interaction is estimable apart
+#: from every other (Box, Hunter and Hunter, Statistics for Experimenters, 2nd ed., table 6.22).
+GENERATORS = {7: ((0, 1, 2, 3, 4, 5),), 8: ((0, 1, 2, 3), (0, 1, 4, 5))}
 
 
 @dataclass(frozen=True)
@@ -88,6 +95,37 @@ def factorial_points(names) -> list[DesignPoint]:
     for combo in itertools.product(*levels):
         point = _with(base, dict(zip(names, combo, strict=True)))
         out.append(DesignPoint("factorial", point_label(point), point))
+    return out
+
+
+def two_level_signs(k: int) -> np.ndarray:
+    """The +/-1 design matrix of ``k`` two-level factors: full factorial for k <= 6, the
+    fractional factorials of :data:`GENERATORS` for 7 and 8 (64 runs each)."""
+    k = int(k)
+    if not 1 <= k <= max(GENERATORS):
+        raise ValueError(f"two-level design: k must be in [1, {max(GENERATORS)}], got {k}")
+    generators = GENERATORS.get(k, ())
+    base = k - len(generators)
+    full = np.array(list(itertools.product((-1, 1), repeat=base)), dtype=int)
+    columns = [full[:, i] for i in range(base)]
+    columns += [np.prod(full[:, list(g)], axis=1) for g in generators]
+    return np.column_stack(columns)
+
+
+def two_level_points(levels: dict) -> list[DesignPoint]:
+    """A two-level design over ``levels = {name: (low reading, high reading)}``, others
+    primary (:func:`two_level_signs`; stage ``factorial``, duplicates removed)."""
+    names = list(levels)
+    base = primary_point()
+    out, seen = [], set()
+    for row in two_level_signs(len(names)):
+        changes = {n: levels[n][0 if sign < 0 else 1] for n, sign in zip(names, row,
+                                                                        strict=True)}
+        point = _with(base, changes)
+        label = point_label(point)
+        if label not in seen:
+            seen.add(label)
+            out.append(DesignPoint("factorial", label, point))
     return out
 
 

@@ -2,9 +2,11 @@
 
 Phase 1 runs the primary reading, every alternative one at a time and (with a large enough
 budget) a Morris screening over all parameters. The parameters that matter (largest relative
-Morris mu*, or one-at-a-time change when Morris is skipped) then choose phase 2: a factorial
-design over the decisive readings (the feasible-set table) and a Sobol design over the most
-important parameters. :func:`run_study` returns everything as JSON-ready data.
+Morris mu*, or one-at-a-time change when Morris is skipped) then choose phase 2: a two-level
+factorial design crossing the top half of that ranking jointly (at most 8 parameters, each at
+its primary reading and its most influential alternative; a 2^(8-2) fractional factorial of
+resolution V for 8), the full crossing of the antenna geometries, and a Sobol design over the
+most important motion parameters. :func:`run_study` returns everything as JSON-ready data.
 """
 
 from __future__ import annotations
@@ -30,7 +32,8 @@ from trailblazer.validate import check_greater
 __all__ = ["run_study", "oat_importance", "envelope_records", "point_of_label",
            "MAX_FACTORIAL_POINTS", "SOBOL_PARAMETERS"]
 
-MAX_FACTORIAL_POINTS = 32
+#: Points of the largest two-level design (2^(8-2), :data:`design.GENERATORS`).
+MAX_FACTORIAL_POINTS = 64
 SOBOL_PARAMETERS = 4
 #: Largest Sobol base sample, 2^9: over two-reading parameters most points repeat.
 MAX_SOBOL_EXPONENT = 9
@@ -62,11 +65,31 @@ def oat_importance(tornado: dict, keys=None) -> dict:
 
 
 def _factorial_names(ranking: dict) -> list:
-    """The highest-ranked two-reading choice parameters, at most 2^5 combinations."""
+    """The top half of ``ranking`` (parameters that moved a statement), at most 8: the
+    parameters the default study crosses jointly (:func:`design.two_level_points`)."""
+    names = [n for n, score in ranking.items() if score > 0.0]
+    return names[:min(len(ranking) // 2, max(design.GENERATORS))]
+
+
+def _two_levels(tornado: dict, names) -> dict:
+    """``{name: (primary, alternative)}``: of each parameter's alternatives the one that moved
+    the statements most one at a time (in tolerances, as :func:`oat_importance`)."""
     by_name = {p.name: p for p in parameters()}
-    names = [n for n, score in ranking.items() if score > 0.0 and by_name[n].kind == "choice"
-             and len(by_name[n].readings) == 2 and by_name[n].name not in GEOMETRY]
-    return names[:int(math.log2(MAX_FACTORIAL_POINTS))]
+    out = {}
+    for name in names:
+        p = by_name[name]
+        scores = {}
+        for key, entry in tornado.items():
+            base = entry["primary"]
+            scale = analysis.tolerance_scale(key, base)
+            for alt, v in entry["parameters"].get(name, []):
+                move = (1.0 if math.isfinite(v) != math.isfinite(base) else
+                        min(1.0, abs(v - base) / scale) if math.isfinite(v) else 0.0)
+                scores[alt] = scores.get(alt, 0.0) + move
+        alternatives = p.alternatives()
+        best = max(alternatives, key=lambda a: (scores.get(a, 0.0), -alternatives.index(a)))
+        out[name] = (p.primary, best)
+    return out
 
 
 def _jsonable(value):
@@ -131,11 +154,14 @@ def run_study(n_runs: int = 1000, *, workers: int = 1, scheduler: str | None = N
     ranking = analysis.importance(morris_result) if morris else oat_importance(tornado)
     motion_ranking = (analysis.importance(morris_result, motion_keys) if morris
                       else oat_importance(tornado, motion_keys))
-    factorial_names = _factorial_names(motion_ranking) if factorial else []
+    factorial_names = _factorial_names(ranking) if factorial else []
+    factorial_levels = _two_levels(tornado, factorial_names)
     sobol_names = list(motion_ranking)[:SOBOL_PARAMETERS] if sobol else []
-    phase2 = design.factorial_points(factorial_names) if factorial_names else []
+    phase2 = design.two_level_points(factorial_levels) if factorial_names else []
     if factorial:
-        phase2 += design.factorial_points(list(GEOMETRY))
+        known_labels = {d.label for d in phase2}
+        phase2 += [d for d in design.factorial_points(list(GEOMETRY))
+                   if d.label not in known_labels]
     sobol_base = 0
     if sobol_names:
         # a Sobol point repeating one already in the design costs nothing: take the largest
@@ -180,7 +206,14 @@ def run_study(n_runs: int = 1000, *, workers: int = 1, scheduler: str | None = N
         "passes": {k: t["passes"] for k, t in table.items()},
         "tornado": tornado, "morris": morris_result, "importance": ranking,
         "motion_importance": motion_ranking,
-        "factorial_parameters": factorial_names, "sobol_parameters": sobol_names,
+        "factorial_parameters": factorial_names,
+        "factorial_levels": {n: list(v) for n, v in factorial_levels.items()},
+        "factorial_design": (f"2^{len(factorial_names)} full factorial" if
+                             len(factorial_names) not in design.GENERATORS else
+                             f"2^({len(factorial_names)}-"
+                             f"{len(design.GENERATORS[len(factorial_names)])}) fractional "
+                             f"factorial") if factorial_names else "",
+        "sobol_parameters": sobol_names,
         "sobol": sobol_result, "feasible": feasible,
         "summary": analysis.claim_summary(full, table),
         "geometry": geometry,

@@ -20,6 +20,7 @@ from trailblazer.note.data import DataFileError, cell_number, load_value_rows
 
 __all__ = ["Parameter", "parameters", "fact", "primary_point", "point_from_unit", "geometry_label",
            "point_label", "reading_value", "reading_words", "is_calibrated", "primary_readings",
+           "label_words", "label_is_calibrated",
            "register_rows", "validate_point"]
 
 _KINDS = ("choice", "range", "fact")
@@ -178,6 +179,52 @@ def primary_readings(model: str | None = None) -> list[tuple[str, str, str]]:
         reading = f"{p.primary:g}" if p.kind == "range" else p.primary
         out.append((p.name, reading, reading_words(p.name, p.primary)))
     return out
+
+
+def _label_parts(label: str) -> list[tuple[str, str]] | None:
+    """``[(parameter, reading), ...]`` of a study point's label (``"primary"``: none), or
+    None when ``label`` is not a study label (a claim's reading already in words)."""
+    if label == "primary":
+        return []
+    parts = []
+    for part in label.split(", "):
+        name, sep, reading = part.partition("=")
+        if not sep or " " in name:
+            return None
+        parts.append((name, reading))
+    return parts
+
+
+def label_words(label: str) -> str:
+    """A study point's label in the register's words, ``(calibrated)`` where it applies.
+
+    ``"primary"`` becomes "the primary readings"; ``"cn_reading=ratio, lip_radius=r0p9"``
+    the words of both readings joined by " and ". A label that is not a study label (a
+    claim's own reading, already in words) or names an unknown parameter is kept.
+    """
+    parts = _label_parts(label)
+    if parts is None:
+        return label
+    if not parts:
+        return "the primary readings"
+    out = []
+    for name, reading in parts:
+        try:
+            words = reading_words(name, reading)
+            if is_calibrated(name, reading) and "calibrated" not in words:
+                words += " (calibrated)"
+        except (KeyError, ValueError):
+            words = f"{name}={reading}"
+        out.append(words)
+    return " and ".join(out)
+
+
+def label_is_calibrated(label: str) -> bool:
+    """True when any reading of a study label is marked calibrated in the register."""
+    try:
+        return any(is_calibrated(n, r) for n, r in _label_parts(label) or [])
+    except (KeyError, ValueError):
+        return False
 
 
 def primary_point() -> dict:
