@@ -4,6 +4,7 @@
 - :mod:`~trailblazer.note.claims.evaluate`: a build's results against the register
 - :mod:`~trailblazer.note.claims.freshness`: whether a build is fit to be scored
 - :mod:`~trailblazer.note.claims.report`: the scorecard as text, CSV, JSON and Markdown
+- :mod:`~trailblazer.note.claims.glance`: the scorecard on one screen (the book's first page)
 """
 
 from trailblazer.note.claims.evaluate import (

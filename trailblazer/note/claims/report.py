@@ -80,6 +80,8 @@ SCORECARD_COLUMNS = {
     "page": "page, table or figure of TN D-2786 where the note states it",
     "section": "book chapter of that part of the note",
     "basis": "what our number is: computed, input, decode, circular, bound or lost",
+    "kind": "what sort of check: numeric, bound, sign_or_existence or absence (empty when "
+            "there is no result)",
     "quantity": "compared quantity",
     "unit": "unit of note, ours and difference (1 = dimensionless)",
     "note": "the note's value, range or text",

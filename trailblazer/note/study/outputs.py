@@ -37,7 +37,9 @@ RUN_OUTPUTS = {
     "mach_100kft": "Mach number at 100 000 ft",
     "reynolds_per_ft_at_air_mach": "Reynolds number per ft at the air tunnel's Mach number",
     "reynolds_per_ft_at_helium_mach": "Reynolds number per ft at the helium tunnel's Mach number",
-    "mach_at_helium_reynolds": "Mach number where Re/ft = 8.6e6",
+    "reynolds_per_ft_at_tunnel_equivalent_mach": "Reynolds number per ft where the body passes "
+                                                 "M 17.4, the flight Mach number the note "
+                                                 "matches to the helium tunnel's Re/ft",
     "final_altitude_ft": "altitude where the run ended, ft",
     "initial_total_alpha_deg": "total angle of attack at the start, deg",
     "left_table": "1 if the total angle left the 0-30 deg table, else 0",
@@ -83,8 +85,8 @@ def run_outputs(record: TrajectoryRecord, thresholds_deg=()) -> dict:
         "reynolds_per_ft_at_air_mach": _nan(crossing(reynolds, c["mach"], medium("air").mach)),
         "reynolds_per_ft_at_helium_mach": _nan(crossing(reynolds, c["mach"],
                                                         medium("helium").mach)),
-        "mach_at_helium_reynolds": _nan(crossing(c["mach"], reynolds,
-                                                 condition("helium.reynolds_per_ft_rounded"))),
+        "reynolds_per_ft_at_tunnel_equivalent_mach": _nan(crossing(
+            reynolds, c["mach"], condition("helium.flight_mach_at_tunnel_reynolds"))),
         "final_altitude_ft": record.final_altitude_ft,
         "initial_total_alpha_deg": float(c["total_alpha_deg"][0]),
         "left_table": 1.0 if record.status == "left table" else 0.0,

@@ -87,8 +87,9 @@ STATEMENTS = (
     Statement("m1_reynolds_mach_21_2", "C10", "model 1: flight Re/ft at the helium Mach "
               "number (note 1.79e4)", "1/ft",
               (_run("model1", True, "reynolds_per_ft_at_helium_mach"),)),
-    Statement("m1_mach_at_reynolds_8_6e6", "C11", "model 1: Mach number where Re/ft = 8.6e6 "
-              "(note 17.4)", "1", (_run("model1", True, "mach_at_helium_reynolds"),)),
+    Statement("m1_reynolds_mach_17_4", "C11", "model 1: flight Re/ft where the body passes "
+              "M 17.4 (note 8.6e6, the helium tunnel's)", "1/ft",
+              (_run("model1", True, "reynolds_per_ft_at_tunnel_equivalent_mach"),)),
     Statement("m1_antenna_onset_air", "C55", "model 1: antenna onset (note 15-20 deg, air)",
               "deg", (("afterbody", "model1", True, "antenna_onset_alpha_deg"),), "afterbody"),
     Statement("m2_antenna_onset_air", "C56", "model 2: antenna onset (note 15-20 deg, air)",
