@@ -331,27 +331,32 @@ TEXT_LIMIT = 120
 
 
 def _not_robust_text(positive: str, good: list, bad: list) -> str:
-    """"reproduced only under: <words>" or "reproduced except under: <words>", whichever
-    lists fewer readings, in the register's words, within about :data:`TEXT_LIMIT`."""
+    """"reproduced only under: <words>" or "reproduced except under: <words>", in the
+    register's words: the readings that differ from the primary one's outcome (without a
+    primary, the shorter side), simplest first; when they do not fit in :data:`TEXT_LIMIT`
+    characters, their count and the first, shortened."""
     word = positive.replace("_", " ")
-    if len(good) <= len(bad):
+    # judged at the primary reading: name where it fails when the primary passes, where it
+    # passes when the primary fails (else the shorter side)
+    listing_good = ("primary" in bad if "primary" in good + bad else len(good) <= len(bad))
+    if listing_good:
         head, labels = f"{word} only under", good
         if all(label_is_calibrated(g) for g in good):
             head += " calibrated readings"
     else:
         head, labels = f"{word} except under", bad
-    shown, text = [], ""
-    for i, label in enumerate(labels):
-        candidate = f"{head}: " + "; ".join([*shown, label_words(label)])
-        rest = len(labels) - i - 1
-        tail = f" (+{rest} more)" if rest else ""
-        if shown and len(candidate + tail) > TEXT_LIMIT:
-            break
-        shown.append(label_words(label))
-        text = candidate
-    more = len(labels) - len(shown)
-    return text + (f" (+{more} more, {len(good)} of {len(good) + len(bad)} readings pass)"
-                   if more else "")
+    labels = sorted(labels, key=lambda label: (label != "primary", label.count(","), label))
+    words = [label_words(label) for label in labels]
+    text = f"{head}: " + "; ".join(words)
+    if len(text) <= TEXT_LIMIT:
+        return text
+    n = len(good) + len(bad)
+    count = (f"{word} under {len(good)} of {n} readings" if listing_good
+             else f"{word} except under {len(bad)} of {n} readings")
+    prefix = f"{count}, e.g. "
+    first = words[0]
+    room = TEXT_LIMIT - len(prefix)
+    return prefix + (first if len(first) <= room else first[:room - 1].rstrip() + "…")
 
 
 # ---------------------------------------------------------------------------------------
