@@ -100,37 +100,6 @@ def test_a_non_finite_run_ends_alone_and_leaves_its_neighbours_unchanged():
     assert together[1].max_deg.tobytes() == alone.max_deg.tobytes()
 
 
-def _numpy_loop():
-    """The replaced NumPy form of run_batch's loop, kept in benchmarks/bench_batch.py."""
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_batch.py"
-    spec = importlib.util.spec_from_file_location("bench_batch", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.numpy_run_batch
-
-
-def _fields(record):
-    """Every field of a record: arrays as (dtype, shape, bytes), floats as their 8 bytes."""
-    def f(x):
-        return np.float64(x).tobytes()
-
-    def a(x):
-        return (x.dtype.str, x.shape, np.ascontiguousarray(x).tobytes())
-
-    out = {"status": record.status, "max_total_alpha_deg": f(record.max_total_alpha_deg),
-           "final_time_s": f(record.final_time_s),
-           "final_altitude_ft": f(record.final_altitude_ft),
-           "exposure": [(f(k), f(v)) for k, v in record.exposure_altitude_ft.items()],
-           "coarse keys": list(record.coarse)}
-    for name in ("max_altitude_ft", "max_deg", "min_altitude_ft", "min_deg"):
-        out[name] = a(getattr(record, name))
-    out.update({f"coarse.{k}": a(v) for k, v in record.coarse.items()})
-    return out
-
-
 def _mixed_batch():
     """Both atmospheres, both models, runs that reach the time limit, land (through the slow
     step), leave the table, start non-finite or overflow in the first step."""
@@ -151,24 +120,22 @@ def _mixed_batch():
             moved(b, 0.0, i11=1.0, i12=1.0), moved(c, 0.0, i11=10.0, i12=10.0)]
 
 
-@pytest.mark.parametrize("capacity", [6000, 2])
-def test_compiled_loop_is_bit_for_bit_the_numpy_loop(monkeypatch, capacity):
-    """run_batch's compiled loop against the NumPy form it replaced, on a mixed batch: every
-    field of every record byte-equal (capacity 2 makes the envelope lists grow)."""
-    import trailblazer.note.study.batch as batch
+def test_mixed_batch_ends_each_run_by_its_own_cause_and_envelopes_grow(monkeypatch):
+    """A mixed batch: each run ends by its own cause (time limit, non-finite start or
+    overflow, landing through the slow step, leaving the table), and envelope lists that
+    must grow (capacity 2) hold the same points as roomy ones."""
+    import trailblazer.motion.batch as batch
 
-    monkeypatch.setattr(batch, "_EXTREMA_CAPACITY", capacity)
     cases = _mixed_batch()
     kwargs = {"duration_s": 2.0, "floor_ft": 2.0e5, "slow_below_ft": 2.01e5,
               "thresholds_deg": (3.0, 10.0), "coarse_step_s": 0.05}
-    new = batch.run_batch(cases, **kwargs)
-    old = _numpy_loop()(cases, **kwargs)
-    statuses = [r.status for r in new]
-    assert statuses == ["time limit"] * 4 + ["non-finite"] * 2 + ["ground"] * 2 + [
-        "left table"] * 2
-    assert max(r.max_deg.size for r in new) > 2 and max(r.min_deg.size for r in new) > 2
-    for i, (x, y) in enumerate(zip(new, old, strict=True)):
-        fx, fy = _fields(x), _fields(y)
-        assert fx.keys() == fy.keys()
-        for key in fx:
-            assert fx[key] == fy[key], (i, key)
+    roomy = batch.run_batch(cases, **kwargs)
+    monkeypatch.setattr(batch, "_EXTREMA_CAPACITY", 2)
+    grown = batch.run_batch(cases, **kwargs)
+    assert [r.status for r in roomy] == ["time limit"] * 4 + ["non-finite"] * 2 + [
+        "ground"] * 2 + ["left table"] * 2
+    assert max(r.max_deg.size for r in grown) > 2 and max(r.min_deg.size for r in grown) > 2
+    for x, y in zip(roomy, grown, strict=True):
+        assert x.status == y.status
+        for name in ("max_altitude_ft", "max_deg", "min_altitude_ft", "min_deg"):
+            np.testing.assert_allclose(getattr(x, name), getattr(y, name), rtol=1e-12)

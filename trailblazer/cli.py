@@ -1,4 +1,4 @@
-"""Command line: ``python -m trailblazer {build, claims, simulate, study}``."""
+"""Command line: ``python -m trailblazer {build, claims, simulate, study, compare}``."""
 
 from __future__ import annotations
 
@@ -6,16 +6,15 @@ import argparse
 import sys
 from pathlib import Path
 
-from trailblazer.motion.scenario import simulate_command
-from trailblazer.note.claims import format_table, scorecard, write_scorecard
-from trailblazer.note.data import DataFileError
-from trailblazer.publish.export import build_dir as default_build_dir
-from trailblazer.publish.pipeline import BuildError, BuildInterrupted, build
+# Each command imports what it needs when it runs, so that ``--help`` and the parser start
+# at once (no Numba, SciPy, matplotlib or pandas before a command needs them).
 
 __all__ = ["main", "claims_command"]
 
 
 def _build(args) -> int:
+    from trailblazer.publish.pipeline import BuildError, BuildInterrupted, build
+
     try:
         index = build(fast=args.fast, only=args.only, book=not args.no_book,
                       notebook_dir=args.notebook_dir, build_dir=args.build_dir,
@@ -49,6 +48,8 @@ def _positive_int(text: str) -> int:
 
 
 def _simulate(args) -> int:
+    from trailblazer.motion.scenario import simulate_command
+
     return simulate_command(args.scenario, args.output, progress=not args.quiet)
 
 
@@ -57,6 +58,12 @@ def _study(args) -> int:
 
     return study_command(runs=args.runs, workers=args.workers, scheduler=args.scheduler,
                          seed=args.seed, build_dir=args.build_dir, progress=not args.quiet)
+
+
+def _compare(args) -> int:
+    from trailblazer.publish.compare import compare_command
+
+    return compare_command(args.build_a, args.build_b, rtol=args.rtol, atol=args.atol)
 
 
 def claims_command(build_dir: Path | None = None, register: Path | None = None) -> int:
@@ -76,7 +83,16 @@ def claims_command(build_dir: Path | None = None, register: Path | None = None) 
         or a result is invalid (missing, null, NaN, infinite or of the wrong type), each named
         on stderr; 2 when the register is invalid or the build directory is not a directory.
     """
-    from trailblazer.note.claims import REGISTER, build_problems, load_claims
+    from trailblazer.note.claims import (
+        REGISTER,
+        build_problems,
+        format_table,
+        load_claims,
+        scorecard,
+        write_scorecard,
+    )
+    from trailblazer.note.data import DataFileError
+    from trailblazer.publish.export import build_dir as default_build_dir
 
     build = Path(build_dir) if build_dir is not None else default_build_dir()
     if build.exists() and not build.is_dir():
@@ -178,6 +194,20 @@ def main(argv: list[str] | None = None) -> int:
                        help="build directory (default: build/); results in <build>/study")
     study.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     study.set_defaults(run=_study)
+
+    compare = commands.add_parser(
+        "compare", help="every number and verdict that differs between two builds",
+        description="Compare two builds' results/*.json and figures/*.csv number by number, "
+                    "and their scorecards verdict by verdict.",
+        epilog="exit codes: 0 nothing differs beyond the tolerance; 1 a number or a verdict "
+               "differs (each printed); 2 bad input")
+    compare.add_argument("build_a", type=Path, help="first build directory (e.g. before)")
+    compare.add_argument("build_b", type=Path, help="second build directory (e.g. after)")
+    compare.add_argument("--rtol", type=float, default=1e-9,
+                         help="relative tolerance, in [0, 1] (default 1e-9)")
+    compare.add_argument("--atol", type=float, default=0.0,
+                         help="absolute tolerance, >= 0 (default 0)")
+    compare.set_defaults(run=_compare)
 
     args = parser.parse_args(argv)
     return args.run(args)

@@ -19,7 +19,6 @@ nose, y right, z down), ``air`` being an
 
 from __future__ import annotations
 
-import bisect
 import math
 from dataclasses import dataclass, field
 
@@ -81,22 +80,13 @@ class RateDamping:
             check_finite(name, getattr(self, name))
 
     def forces_and_moments(self, velocity_air_body, omega_air_body, air):
-        u, v, w = velocity_air_body
         p, q, r = omega_air_body
-        return np.zeros(3), np.array(self.moment_components(u, v, w, p, q, r,
-                                                            air.density_kg_m3))
-
-    def moment_components(self, u, v, w, p, q, r, density_kg_m3):
-        """The moment of :meth:`forces_and_moments` as three numbers (same operations)."""
-        speed = math.sqrt(u * u + v * v + w * w)
-        k = 0.25 * density_kg_m3 * speed * self.reference_area_m2
+        k = 0.25 * air.density_kg_m3 * np.linalg.norm(velocity_air_body) \
+            * self.reference_area_m2
         b2, c2 = self.span_m ** 2, self.chord_m ** 2
-        return (k * b2 * self.clp_per_rad * p, k * c2 * self.cmq_per_rad * q,
-                k * b2 * self.cnr_per_rad * r)
-
-    def loads(self, u, v, w, p, q, r, density_kg_m3, speed_of_sound_m_s):
-        """:meth:`forces_and_moments` of floats as six floats (force, then moment)."""
-        return (0.0, 0.0, 0.0) + self.moment_components(u, v, w, p, q, r, density_kg_m3)
+        return np.zeros(3), np.array([k * b2 * self.clp_per_rad * p,
+                                      k * c2 * self.cmq_per_rad * q,
+                                      k * b2 * self.cnr_per_rad * r])
 
 
 @dataclass(frozen=True)
@@ -164,55 +154,9 @@ class Drag:
             moment = self.damping.forces_and_moments(velocity_air_body, omega_air_body, air)[1]
         if speed == 0.0:
             return np.zeros(3), moment
-        return np.array(self._force(u, v, w, speed, air.density_kg_m3,
-                                    air.speed_of_sound_m_s)), moment
-
-    def _force(self, u, v, w, speed, density_kg_m3, speed_of_sound_m_s):
-        cd = self.drag_coefficient(speed / speed_of_sound_m_s)
-        k = -0.5 * density_kg_m3 * speed * self.reference_area_m2 * cd
-        return k * u, k * v, k * w
-
-    def loads(self, u, v, w, p, q, r, density_kg_m3, speed_of_sound_m_s):
-        """:meth:`forces_and_moments` of floats as six floats (force, then moment)."""
-        speed = math.sqrt(u * u + v * v + w * w)
-        if self.damping is None:
-            moment = (0.0, 0.0, 0.0)
-        else:
-            moment = self.damping.moment_components(u, v, w, p, q, r, density_kg_m3)
-        if speed == 0.0:
-            return (0.0, 0.0, 0.0) + moment
-        return self._force(u, v, w, speed, density_kg_m3, speed_of_sound_m_s) + moment
-
-
-def _interp_rows(x, xp, rows):
-    """``np.interp(x, xp, row)`` of each row for one float ``x``, bit for bit, as floats.
-
-    One bisection serves the rows; each value is NumPy's (numpy/_core/src/multiarray/
-    compiled_base.c, ``arr_interp``): the end values outside the grid and at its last node,
-    the node value where ``x`` is a node, else ``slope * (x - xp[j]) + fp[j]`` with
-    ``slope = (fp[j+1] - fp[j]) / (xp[j+1] - xp[j])`` and NumPy's fallbacks for NaN.
-    ``tests/test_motion_aero.py`` compares it with ``np.interp``.
-    """
-    if x != x:
-        return tuple(math.nan for _ in rows)
-    j = bisect.bisect_right(xp, x) - 1
-    if j < 0:
-        return tuple(fp[0] for fp in rows)
-    if j >= len(xp) - 1:
-        return tuple(fp[-1] for fp in rows)
-    x0, x1 = xp[j], xp[j + 1]
-    if x0 == x:
-        return tuple(fp[j] for fp in rows)
-    out = []
-    for fp in rows:
-        slope = (fp[j + 1] - fp[j]) / (x1 - x0)
-        value = slope * (x - x0) + fp[j]
-        if value != value:
-            value = slope * (x - x1) + fp[j + 1]
-            if value != value and fp[j] == fp[j + 1]:
-                value = fp[j]
-        out.append(value)
-    return tuple(out)
+        cd = self.drag_coefficient(speed / air.speed_of_sound_m_s)
+        k = -0.5 * air.density_kg_m3 * speed * self.reference_area_m2 * cd
+        return k * np.asarray(velocity_air_body, dtype=float), moment
 
 
 @dataclass(frozen=True)
@@ -281,24 +225,21 @@ class AxisymmetricTableAero:
         check_greater("reference_length_m", self.reference_length_m, 0.0)
         check_range("xcg_over_diameter", self.xcg_over_diameter, 0.0, 10.0)
         check_range("cmq_per_rad", self.cmq_per_rad, -1e3, 0.0)
-        # Cached plain arrays for the fast path (frozen dataclass: set via object.__setattr__).
+        # the tables as arrays (frozen dataclass: set via object.__setattr__)
         object.__setattr__(self, "_alpha", alpha)
         object.__setattr__(self, "_tables", tuple(
             np.asarray(getattr(self, n), dtype=float) for n in ("ca", "cn", "xcp_over_diameter")))
-        # the same numbers as Python floats, for the scalar interpolation of 1-D tables
-        object.__setattr__(self, "_alpha_list", alpha.tolist())
-        object.__setattr__(self, "_table_lists", tuple(t.tolist() for t in self._tables))
 
     def coefficients(self, alpha_deg, mach=None):
         """CA, CN, x_cp/d at total angle ``alpha_deg`` (deg) and ``mach`` (2-D tables only)."""
         a = float(alpha_deg)
-        if a > self._alpha_list[-1] + 1e-9:
+        if not a <= self._alpha[-1] + 1e-9:
             raise ValueError(
                 f"total angle of attack {a:.3f} deg is above the aerodynamic table "
                 f"(max {self._alpha[-1]:.1f} deg)"
             )
         if self.mach is None:
-            return _interp_rows(a, self._alpha_list, self._table_lists)
+            return tuple(float(np.interp(a, self._alpha, t)) for t in self._tables)
         m = min(max(float(mach), self.mach[0]), self.mach[-1])
         j = int(np.searchsorted(self.mach, m, side="right")) - 1
         j = min(max(j, 0), len(self.mach) - 2)
@@ -313,25 +254,17 @@ class AxisymmetricTableAero:
     def forces_and_moments(self, velocity_air_body, omega_air_body, air):
         u, v, w = velocity_air_body
         p, q, r = omega_air_body
-        loads = self.loads(u, v, w, p, q, r, air.density_kg_m3, air.speed_of_sound_m_s)
-        return np.array(loads[:3]), np.array(loads[3:])
-
-    def loads(self, u, v, w, p, q, r, density_kg_m3, speed_of_sound_m_s):
-        """:meth:`forces_and_moments` of floats as six floats (force, then moment)."""
         cross = math.hypot(v, w)
-        speed = math.sqrt(u * u + cross * cross)
+        speed = math.sqrt(u * u + v * v + w * w)
         if speed == 0.0:
-            return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-        alpha_deg = math.degrees(math.atan2(cross, u))
-        mach = speed / speed_of_sound_m_s
-        ca, cn, xcp = self.coefficients(alpha_deg, mach)
-        qs = 0.5 * density_kg_m3 * speed * speed * self.reference_area_m2
-        if cross > 0.0:
-            fy, fz = -qs * cn * v / cross, -qs * cn * w / cross
-        else:
-            fy = fz = 0.0
-        arm = (self.xcg_over_diameter - xcp) * self.diameter_m   # c.p. position along +x from c.g.
+            return np.zeros(3), np.zeros(3)
+        ca, cn, xcp = self.coefficients(math.degrees(math.atan2(cross, u)),
+                                        speed / air.speed_of_sound_m_s)
+        qs = 0.5 * air.density_kg_m3 * speed * speed * self.reference_area_m2
+        fy, fz = (-qs * cn * v / cross, -qs * cn * w / cross) if cross > 0.0 else (0.0, 0.0)
+        arm = (self.xcg_over_diameter - xcp) * self.diameter_m   # c.p. along +x from the c.g.
         length = self.reference_length_m
         damping = qs * length * self.cmq_per_rad * length / (2.0 * speed)
         # moment of a force (fx, fy, fz) at (arm, 0, 0): (0, -arm fz, arm fy)
-        return -qs * ca, fy, fz, 0.0, -arm * fz + damping * q, arm * fy + damping * r
+        return (np.array([-qs * ca, fy, fz]),
+                np.array([0.0, -arm * fz + damping * q, arm * fy + damping * r]))

@@ -11,37 +11,28 @@ drift of |q| never enters the physics; outputs are normalised); rotation by Eule
 about principal axes. The air moves with the rotating planet plus an optional wind
 (:mod:`~trailblazer.motion.wind`); aerodynamic forces see the air-relative velocity.
 
-Speed: :func:`derivatives` computes in Python floats, and :func:`simulate` hands the
-integrator the compiled equivalent of :mod:`~trailblazer.motion.kernels` where it applies
-(a body of revolution on a sphere, the note's reentries); both give the doubles of the
-NumPy form they replaced (``benchmarks/bench_engine.py`` compares them on every state of
-the checked runs).
+The right-hand side is one compiled function, :func:`trailblazer.motion.kernels.rhs`, for
+every model of a scenario; :func:`derivatives` and :func:`simulate` call it through
+:func:`right_hand_side`, which turns its status into the engine's errors and fills in the
+models the kernel does not know (a user's atmosphere, wind or aerodynamic class).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from types import SimpleNamespace
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
-from trailblazer.atmosphere.tabulated import (
-    Vacuum,
-    ambient,
-    ambient_density_and_sound,
-    is_plain_tabulated,
-)
+from trailblazer.atmosphere.tabulated import Vacuum, ambient
 from trailblazer.motion import rigidbody
-from trailblazer.motion.aero import AxisymmetricTableAero, Drag, NoAero, RateDamping
+from trailblazer.motion.aero import NoAero
 from trailblazer.motion.planet import (
     WGS84_J2,
     Planet,
     dcm_ned_to_ecef,
     ecef_from_geodetic,
-    geodetic_from_ecef,
-    gravity_acceleration,
-    gravity_components,
     height_from_ecef,
 )
 from trailblazer.motion.rigidbody import MassProperties
@@ -60,6 +51,8 @@ __all__ = [
     "initial_state_vector",
     "euler_for_flight_path",
     "derivatives",
+    "right_hand_side",
+    "air_relative",
     "simulate",
 ]
 
@@ -327,35 +320,80 @@ def _altitude(planet, time_s, r_eci):
     return height_from_ecef(planet, r_ecef)
 
 
-def _air_relative(planet, time_s, y, state, wind):
-    """:func:`air_relative` in floats: the same operations, the matrix products NumPy's.
+def right_hand_side(sim: Simulation, air: bool = False):
+    """``f(time_s, y) -> dy/dt`` of ``sim``: the compiled kernel with the engine's errors.
 
-    ``state`` is ``y.tolist()``. Returns ``(u, v, w)`` and ``(p, q, r)`` of the air-relative
-    velocity and angular velocity in body axes (floats), the body DCM ``c_bi`` (array) and
-    the altitude (m). The 3x3 products stay ``c_bi.T @ v`` of NumPy (BLAS fuses their
-    multiply-adds, which Python floats cannot).
+    ``f.work`` holds the kernel's intermediate values of the last call (gravity, DCM,
+    altitude, air, loads; :class:`~trailblazer.motion.kernels.W`); with ``air`` true the air
+    is evaluated even for a model without aerodynamics (for the time-history outputs).
+
+    Raises
+    ------
+    SimulationError
+        A non-finite state, or a negative density from the atmosphere.
+    ValueError
+        An altitude the atmosphere refuses, or a total angle of attack above the
+        aerodynamic table (the models' own messages).
     """
-    rx, ry, rz, vx, vy, vz = state[0:6]
-    try:
-        c = rigidbody.dcm_elements(y[6:10])
-    except ZeroDivisionError:   # a zero quaternion: NumPy's NaN, as dcm_from_quaternion
-        c = rigidbody.dcm_from_quaternion(y[6:10]).ravel().tolist()
-    c_bi = np.array(c).reshape(3, 3)
-    we = planet.rotation_rate_rad_s
-    omega_air_body = (state[10] - we * c[6], state[11] - we * c[7],
-                      state[12] - we * c[8])                          # w - C^T (0, 0, we)
-    v_air = np.array([vx + we * ry, vy - we * rx, vz])               # v - omega_e x r
-    if wind is None:
-        altitude = _altitude(planet, time_s, state)
-        return (c_bi.T @ v_air).tolist(), omega_air_body, c_bi, altitude
-    angle = we * time_s
-    cs, sn = math.cos(angle), math.sin(angle)
-    r_ecef = (cs * rx + sn * ry, -sn * rx + cs * ry, rz)
-    lat, lon, altitude = (float(x) for x in geodetic_from_ecef(planet, r_ecef))
-    w_ecef = dcm_ned_to_ecef(lat, lon) @ np.asarray(wind(altitude), dtype=float)
-    v_air = v_air - np.array([cs * w_ecef[0] - sn * w_ecef[1], sn * w_ecef[0] + cs * w_ecef[1],
-                              w_ecef[2]])                          # ECEF -> ECI
-    return (c_bi.T @ v_air).tolist(), omega_air_body, c_bi, altitude
+    from trailblazer.motion import kernels
+
+    data = kernels.pack(sim)
+    ext, work = np.zeros(kernels.EXT_SIZE), np.zeros(kernels.WORK_SIZE)
+    rhs, empty = kernels.rhs, np.empty
+
+    def failed(status, time_s, y):
+        if status == kernels.NON_FINITE:
+            raise SimulationError(f"non-finite state at t = {time_s:.6f} s: {y.tolist()}")
+        if status == kernels.NEGATIVE_DENSITY:
+            raise SimulationError(
+                f"atmosphere {getattr(sim.atmosphere, 'name', '?')} returned density "
+                f"{ext[0]} at altitude {work[kernels.W.H]:.1f} m (t = {time_s:.6f} s)")
+        if status == kernels.OUTSIDE_ATMOSPHERE:
+            ambient(sim.atmosphere, work[kernels.W.H])      # raises the model's own error
+        if status == kernels.ABOVE_TABLE:
+            sim.aero.coefficients(work[kernels.W.ALPHA], work[kernels.W.MACH])   # raises
+        raise SimulationError(f"right-hand side status {status} at t = {time_s:.6f} s")
+
+    if not kernels.is_external(data) and not air:
+        def f(time_s, y):
+            dy = empty(13)
+            status = rhs(time_s, y, data, ext, work, dy)
+            if status:
+                failed(status, time_s, y)
+            return dy
+        f.work = work
+        return f
+
+    stage_position, stage_air, stage_derivatives = (
+        kernels.stage_position, kernels.stage_air, kernels.stage_derivatives)
+    aero_kind, atm_kind, wind_kind = kernels.kinds(data)
+    W = kernels.W
+
+    def f_external(time_s, y):
+        dy = empty(13)
+        status = stage_position(time_s, y, data, work)
+        if status == 0 and (air or kernels.needs_air(data)):
+            h = work[W.H]
+            if wind_kind == kernels.WIND_EXTERNAL:
+                ext[2:5] = np.asarray(sim.wind(h), dtype=float)
+            ambient_state = None
+            if atm_kind == kernels.ATM_EXTERNAL:
+                ambient_state = ambient(sim.atmosphere, h)
+                ext[0], ext[1] = ambient_state.density_kg_m3, ambient_state.speed_of_sound_m_s
+            status = stage_air(time_s, y, data, ext, work)
+            if status == 0 and aero_kind == kernels.AERO_EXTERNAL:
+                if ambient_state is None:
+                    ambient_state = ambient(sim.atmosphere, h)
+                force, moment = sim.aero.forces_and_moments(
+                    work[W.UVW:W.UVW + 3].copy(), work[W.PQR:W.PQR + 3].copy(), ambient_state)
+                ext[5:8], ext[8:11] = force, moment
+        if status == 0:
+            status = stage_derivatives(y, data, ext, work, dy)
+        if status:
+            failed(status, time_s, y)
+        return dy
+    f_external.work = work
+    return f_external
 
 
 def air_relative(planet, time_s, y, wind=None):
@@ -364,95 +402,36 @@ def air_relative(planet, time_s, y, wind=None):
     The air moves with the planet, plus ``wind(altitude_m)`` (north, east, down, m/s) when
     a wind is given. Returns ``(v_air_body, omega_air_body, c_body_to_eci, altitude_m)``.
     """
+    from trailblazer.motion import kernels
+
+    data = kernels.pack(SimpleNamespace(planet=planet, mass=MassProperties(1.0, (1.0,) * 3),
+                                        aero=NoAero(), atmosphere=Vacuum(), wind=wind))
     y = np.asarray(y, dtype=float)
-    v_air_body, omega_air_body, c_bi, altitude = _air_relative(planet, time_s, y, y.tolist(),
-                                                               wind)
-    return np.array(v_air_body), np.array(omega_air_body), c_bi, altitude
+    work, ext = np.zeros(kernels.WORK_SIZE), np.zeros(kernels.EXT_SIZE)
+    kernels.stage_position(time_s, y, data, work)
+    if wind is not None and kernels.kinds(data)[2] == kernels.WIND_EXTERNAL:
+        ext[2:5] = np.asarray(wind(work[kernels.W.H]), dtype=float)
+    kernels.stage_air(time_s, y, data, ext, work)
+    W = kernels.W
+    return (work[W.UVW:W.UVW + 3].copy(), work[W.PQR:W.PQR + 3].copy(),
+            work[W.C:W.C + 9].reshape(3, 3).copy(), float(work[W.H]))
 
 
-#: Aerodynamic models whose ``loads(u, v, w, p, q, r, density, sound)`` gives their
-#: ``forces_and_moments`` as six floats (exact types: a subclass may override either).
-_FLOAT_LOADS = frozenset({RateDamping, Drag, AxisymmetricTableAero})
+_CACHE: dict = {}
 
 
 def derivatives(time_s, y, sim: Simulation):
     """Right-hand side dy/dt of the equations of motion (see the module docstring).
 
-    ``y`` is the state array (13). The arithmetic is done in Python floats, the same
-    operations in the same order as the NumPy form it replaced (kept in
-    ``benchmarks/bench_engine.py``, which counts any difference): the same doubles.
+    ``y`` is the state array (13); the kernel of :func:`right_hand_side`.
     """
-    state = y.tolist()
-    # a sum of finite numbers is finite unless it overflows; only then test each one
-    if not math.isfinite(sum(state)) and not np.isfinite(y).all():
-        raise SimulationError(f"non-finite state at t = {time_s:.6f} s: {y.tolist()}")
-    rx, ry, rz, vx, vy, vz, q0, q1, q2, q3, p, q, r = state
-    planet, mass, aero = sim.planet, sim.mass, sim.aero
-    try:
-        gx, gy, gz = gravity_components(planet, rx, ry, rz)
-    except ZeroDivisionError:   # at the centre: NumPy's inf and NaN, as before
-        gx, gy, gz = gravity_acceleration(planet, y[0:3]).tolist()
-    if aero.needs_atmosphere:
-        v_air_body, omega_air_body, c_bi, altitude = _air_relative(planet, time_s, y, state,
-                                                                   sim.wind)
-        atmosphere = sim.atmosphere
-        if type(aero) in _FLOAT_LOADS:
-            density, sound = ambient_density_and_sound(atmosphere, altitude)
-        else:
-            air = ambient(atmosphere, altitude)
-            density = air.density_kg_m3
-        if not density >= 0.0:
-            raise SimulationError(
-                f"atmosphere {getattr(atmosphere, 'name', '?')} returned density "
-                f"{density} at altitude {altitude:.1f} m (t = {time_s:.6f} s)"
-            )
-        if type(aero) in _FLOAT_LOADS:
-            fx, fy, fz, mx, my, mz = aero.loads(*v_air_body, *omega_air_body, density, sound)
-            force = np.array([fx, fy, fz])
-        else:
-            force, (mx, my, mz) = aero.forces_and_moments(np.array(v_air_body),
-                                                          np.array(omega_air_body), air)
-        m = mass.mass_kg
-        ax, ay, az = (c_bi @ force).tolist()
-        ax, ay, az = gx + ax / m, gy + ay / m, gz + az / m
-    else:
-        ax, ay, az = gx, gy, gz
-        mx = my = mz = 0.0
-    ixx, iyy, izz = mass.inertia_kg_m2
-    return np.array((vx, vy, vz, ax, ay, az)
-                    + rigidbody.quaternion_derivative_components(q0, q1, q2, q3, p, q, r)
-                    + rigidbody.angular_acceleration_components(ixx, iyy, izz, p, q, r,
-                                                                mx, my, mz))
-
-
-def _compiled(sim: Simulation):
-    """The compiled right-hand side of ``sim`` (:mod:`~trailblazer.motion.kernels`), or None.
-
-    It covers a body of revolution with a 1-D table in a tabulated atmosphere on a sphere
-    without wind (the note's reentries), gives the same doubles as :func:`derivatives` and
-    hands every other state to it (non-finite, outside a table, ...), so the errors are its.
-    """
-    if not (type(sim.aero) is AxisymmetricTableAero and sim.aero.mach is None
-            and sim.wind is None and sim.planet.flattening == 0.0
-            and is_plain_tabulated(sim.atmosphere)):
-        return None
-    from trailblazer.motion import kernels
-
-    data, work = kernels.pack(sim), np.empty(kernels.WORK_SIZE)
-    air_terms, loads_and_rates, v_index = kernels.air_terms, kernels.loads_and_rates, \
-        kernels.UVW + 1
-    hypot, empty = math.hypot, np.empty
-
-    def compiled_derivatives(time_s, y, sim):
-        if air_terms(time_s, y, data, work) == 0:
-            dy = empty(13)
-            # Python's math.hypot is CPython's own algorithm, not the C library's: here
-            if loads_and_rates(y, work, hypot(work[v_index], work[v_index + 1]), data,
-                               dy) == 0:
-                return dy
-        return derivatives(time_s, y, sim)
-
-    return compiled_derivatives
+    key = id(sim)
+    entry = _CACHE.get(key)
+    if entry is None or entry[0] is not sim:
+        if len(_CACHE) > 16:
+            _CACHE.clear()
+        entry = _CACHE[key] = (sim, right_hand_side(sim))
+    return entry[1](time_s, np.asarray(y, dtype=float))
 
 
 def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0) -> SimulationResult:
@@ -485,12 +464,15 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0) -
         time and the quantity). For the runaway rate, the atmosphere top and an integrator
         failure, ``exc.result`` holds the time history up to the stop.
     """
+    from trailblazer.motion import kernels
+
     planet = sim.planet
     y0 = initial_state_vector(planet, sim.initial)
     settings = sim.integrator
+    data, height = kernels.pack(sim), kernels.altitude
 
     def ground(t, y, *_):
-        return _altitude(planet, t, y[0:3].tolist())
+        return height(t, y, data)
     ground.terminal, ground.direction = True, -1.0
 
     def runaway(t, y, *_):
@@ -502,13 +484,13 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0) -
         floor = sim.altitude_floor_m
 
         def altitude_floor(t, y, *_):
-            return _altitude(planet, t, y[0:3].tolist()) - floor
+            return height(t, y, data) - floor
         altitude_floor.terminal, altitude_floor.direction = True, -1.0
         events.append(altitude_floor)
     top = getattr(sim.atmosphere, "altitude_range_m", (-math.inf, math.inf))[1]
     if math.isfinite(top):
         def atmosphere_top(t, y, *_):
-            return _altitude(planet, t, y[0:3].tolist()) - top
+            return height(t, y, data) - top
         atmosphere_top.terminal, atmosphere_top.direction = True, 1.0
         events.append(atmosphere_top)
 
@@ -535,11 +517,13 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0) -
     if t_eval[-1] < sim.duration_s - 1e-12:
         t_eval = np.append(t_eval, sim.duration_s)
 
+    from scipy.integrate import solve_ivp
+
     solution = solve_ivp(
-        _compiled(sim) or derivatives, (0.0, sim.duration_s), y0, method=settings.method,
+        right_hand_side(sim), (0.0, sim.duration_s), y0, method=settings.method,
         t_eval=t_eval,
         rtol=settings.rtol, atol=settings.atol_vector(), max_step=settings.max_step_s,
-        events=events, args=(sim,), dense_output=False,
+        events=events, dense_output=False,
     )
     time_s, state = solution.t, solution.y.T
 

@@ -8,22 +8,19 @@ angle of attack. :data:`COLUMNS` documents each column with its unit.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pandas as pd
 
-from trailblazer.atmosphere.tabulated import ambient
-from trailblazer.motion import rigidbody
-from trailblazer.motion.aero import total_angle_of_attack
-from trailblazer.motion.integrate import _FLOAT_LOADS, _air_relative
-from trailblazer.motion.planet import (
-    dcm_eci_to_ecef,
-    dcm_ned_to_ecef,
-    geodetic_from_ecef,
-    gravity_acceleration,
-    gravity_components,
+from trailblazer.atmosphere.tabulated import (
+    Exponential,
+    TabulatedAtmosphere,
+    Vacuum,
+    ambient,
 )
+from trailblazer.motion import kernels, rigidbody
+from trailblazer.motion.aero import total_angle_of_attack
+from trailblazer.motion.integrate import right_hand_side
+from trailblazer.motion.planet import dcm_eci_to_ecef, dcm_ned_to_ecef, geodetic_from_ecef
 from trailblazer.units import FT, KNOT, LBF, LBF_FT2, RANKINE, SLUG_FT3
 
 __all__ = ["COLUMNS", "time_history"]
@@ -71,12 +68,60 @@ COLUMNS = {
 }
 
 
+def _work_rows(sim, t, y):
+    """The kernel's ``work`` (gravity, DCM, air, loads; :class:`~trailblazer.motion.kernels.W`)
+    of every row, (n, WORK_SIZE): one compiled loop, or row by row for external models."""
+    data = kernels.pack(sim)
+    out = np.zeros((t.size, kernels.WORK_SIZE))
+    if not kernels.is_external(data):
+        bad = kernels.table(t, y, data, out)
+        if bad >= 0:        # the engine's error for that row (SimulationError, ValueError)
+            right_hand_side(sim, air=True)(t[bad], y[bad])
+        return out
+    f = right_hand_side(sim, air=True)
+    for i in range(t.size):
+        f(t[i], y[i])
+        out[i] = f.work
+    return out
+
+
+def _temperature_pressure(atmosphere, altitude_m):
+    """Ambient temperature (K) and pressure (Pa) at each altitude, as :func:`ambient`."""
+    h = np.asarray(altitude_m, dtype=float)
+    if type(atmosphere) is Vacuum:
+        return np.zeros_like(h), np.zeros_like(h)
+    lo, hi = atmosphere.altitude_range_m
+    held = np.where((h < lo) & (h < 0.0) & (lo <= 0.0), lo, np.minimum(h, hi))
+    if type(atmosphere) is Exponential:
+        if np.any(held < lo):
+            ambient(atmosphere, float(h[np.argmax(held < lo)]))    # raises its error
+        rho = atmosphere.density(held)
+        return np.full_like(h, atmosphere.temperature_K), rho * atmosphere._rt
+    if isinstance(atmosphere, TabulatedAtmosphere) \
+            and type(atmosphere).__call__ is TabulatedAtmosphere.__call__:
+        if np.any(held < lo):
+            ambient(atmosphere, float(h[np.argmax(held < lo)]))    # raises its error
+        x = (held - atmosphere._h0) / atmosphere._dh
+        i = np.minimum(x.astype(int), atmosphere._n - 2)
+        w = x - i
+        temp, lnp = np.asarray(atmosphere._t), np.asarray(atmosphere._lnp)
+        return (temp[i] + w * (temp[i + 1] - temp[i]),
+                np.exp(lnp[i] + w * (lnp[i + 1] - lnp[i])))
+    states = [ambient(atmosphere, float(x)) for x in h]
+    return (np.array([s.temperature_K for s in states], dtype=float),
+            np.array([s.pressure_Pa for s in states], dtype=float))
+
+
 def time_history(result) -> pd.DataFrame:
-    """NESC-named time history of a simulation result (see :data:`COLUMNS`)."""
+    """NESC-named time history of a simulation result (see :data:`COLUMNS`).
+
+    Vectorised: the frames in NumPy, the gravity, air and loads of every row by the
+    engine's kernel in one compiled loop, so the table's cost is linear in its rows.
+    """
     sim = result.simulation
     planet = sim.planet
-    t = np.asarray(result.time_s)
-    y = np.asarray(result.state)
+    t = np.ascontiguousarray(result.time_s, dtype=float)
+    y = np.ascontiguousarray(result.state, dtype=float)
     r_eci, v_eci, w = y[:, 0:3], y[:, 3:6], y[:, 10:13]
     c_ie = dcm_eci_to_ecef(planet, t)                                  # (n, 3, 3)
     r_ecef = np.einsum("nij,nj->ni", c_ie, r_eci)
@@ -86,37 +131,16 @@ def time_history(result) -> pd.DataFrame:
     v_rel_eci = v_eci - np.cross(we, r_eci)
     v_ned = np.einsum("nji,nj->ni", c_ne, np.einsum("nij,nj->ni", c_ie, v_rel_eci))
     n = t.size
-    # Row by row in Python floats, the operations of air_relative, ambient, the model's
-    # forces_and_moments and np.linalg.norm (sqrt of the BLAS dot): the same doubles.
-    rows = {key: [] for key in ("c_bi", "gravity", "v_air_body", "air", "loads")}
-    fast_loads = type(sim.aero) in _FLOAT_LOADS
-    for i, (time_s, state) in enumerate(zip(t.tolist(), y.tolist(), strict=True)):
-        try:
-            g = np.array(gravity_components(planet, *state[0:3]))
-        except ZeroDivisionError:   # at the centre: NumPy's inf and NaN, as before
-            g = gravity_acceleration(planet, y[i, 0:3])
-        rows["gravity"].append(math.sqrt(g.dot(g)))
-        v_b, w_b, c_row, altitude = _air_relative(planet, time_s, y[i], state, sim.wind)
-        rows["c_bi"].append(c_row)
-        rows["v_air_body"].append(v_b)
-        air = ambient(sim.atmosphere, altitude)
-        rows["air"].append((air.temperature_K, air.pressure_Pa, air.density_kg_m3,
-                            air.speed_of_sound_m_s))
-        if fast_loads:
-            rows["loads"].append(sim.aero.loads(*v_b, *w_b, air.density_kg_m3,
-                                                air.speed_of_sound_m_s))
-        else:
-            f, m = sim.aero.forces_and_moments(np.array(v_b), np.array(w_b), air)
-            rows["loads"].append(tuple(np.asarray(f, dtype=float).tolist())
-                                 + tuple(np.asarray(m, dtype=float).tolist()))
-    c_bi = np.array(rows["c_bi"]).reshape(n, 3, 3)                     # body -> ECI
+    work = _work_rows(sim, t, y)
+    W = kernels.W
+    c_bi = work[:, W.C:W.C + 9].reshape(n, 3, 3)                      # body -> ECI
     c_bn = np.einsum("nji,njk,nkl->nil", c_ne, c_ie, c_bi)             # body -> NED
     yaw, pitch, roll = rigidbody.euler_321_from_dcm(c_bn)
-    gravity = np.array(rows["gravity"], dtype=float)
-    temperature, pressure, density, sound = np.array(rows["air"], dtype=float).reshape(n, 4).T
-    loads = np.array(rows["loads"], dtype=float).reshape(n, 6)
-    force, moment = loads[:, :3], loads[:, 3:]
-    v_air_body = np.array(rows["v_air_body"], dtype=float).reshape(n, 3)
+    gravity = np.linalg.norm(work[:, W.G:W.G + 3], axis=1)
+    density, sound = work[:, W.RHO], work[:, W.A]
+    temperature, pressure = _temperature_pressure(sim.atmosphere, work[:, W.H])
+    force, moment = work[:, W.F:W.F + 3], work[:, W.M:W.M + 3]
+    v_air_body = work[:, W.UVW:W.UVW + 3]
     airspeed = np.linalg.norm(v_air_body, axis=1)
     columns = {
         "time": t,

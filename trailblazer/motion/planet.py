@@ -24,7 +24,6 @@ and longitude. All lengths in metres.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,7 +39,6 @@ __all__ = [
     "NESC_ROUND_ROTATING",
     "PLANETS",
     "gravity_acceleration",
-    "gravity_components",
     "geodetic_from_ecef",
     "height_from_ecef",
     "ecef_from_geodetic",
@@ -146,47 +144,21 @@ def gravity_acceleration(planet: Planet, r):
     r : array_like, shape (3,)
         Position from the planet's centre, m.
     """
-    x, y, z = r
-    return np.array(gravity_components(planet, x, y, z))
-
-
-def gravity_components(planet: Planet, x, y, z):
-    """The three components of :func:`gravity_acceleration` at (x, y, z), m/s^2, as a tuple.
-
-    The same operations in the same order; with Python floats (the equations of motion)
-    they are the same doubles as with NumPy scalars, but a position at the centre raises
-    ZeroDivisionError instead of giving NumPy's inf and NaN.
-    """
-    r2 = x * x + y * y + z * z
-    rn = math.sqrt(r2)
-    k = -planet.gm_m3_s2 / (r2 * rn)
-    if planet.j2 == 0.0:
-        return k * x, k * y, k * z
-    c = 1.5 * planet.j2 * planet.equatorial_radius_m**2 / r2
-    zz = 5.0 * z * z / r2
-    fxy = k * (1.0 + c * (1.0 - zz))
-    return fxy * x, fxy * y, k * z * (1.0 + c * (3.0 - zz))
-
-
-def _sphere_height(p, z, radius, sqrt=np.sqrt):
-    """Height above a sphere of the point at distance ``p`` from the axis and height ``z``.
-
-    ``sqrt`` is ``np.sqrt`` for arrays, ``math.sqrt`` for one point in floats: both are
-    correctly rounded, so the same double.
-    """
-    return sqrt(p * p + z * z) - radius
+    x, y, z = np.asarray(r, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r2 = x * x + y * y + z * z
+        k = -planet.gm_m3_s2 / (r2 * np.sqrt(r2))
+        c = 1.5 * planet.j2 * planet.equatorial_radius_m**2 / r2
+        zz = 5.0 * z * z / r2
+        return np.array([k * x * (1.0 + c * (1.0 - zz)), k * y * (1.0 + c * (1.0 - zz)),
+                         k * z * (1.0 + c * (3.0 - zz))])
 
 
 def height_from_ecef(planet: Planet, r) -> float:
     """Height above the ellipsoid (m) of one ECEF position ``r`` (3 numbers, m).
 
-    The third output of :func:`geodetic_from_ecef`, the same number; on a sphere without
-    computing the latitude and longitude the equations of motion do not need (the distance
-    from the axis stays ``np.hypot``, as there).
+    The third output of :func:`geodetic_from_ecef`.
     """
-    if planet.flattening == 0.0:
-        return _sphere_height(float(np.hypot(r[0], r[1])), float(r[2]),
-                              planet.equatorial_radius_m, sqrt=math.sqrt)
     return float(geodetic_from_ecef(planet, r)[2])
 
 
@@ -203,7 +175,7 @@ def geodetic_from_ecef(planet: Planet, r):
     p = np.hypot(x, y)
     a = planet.equatorial_radius_m
     if planet.flattening == 0.0:
-        return np.arctan2(z, p), lon, _sphere_height(p, z, a)
+        return np.arctan2(z, p), lon, np.sqrt(p * p + z * z) - a
     b = planet.polar_radius_m
     e2 = planet.eccentricity_squared
     ep2 = (a * a - b * b) / (b * b)

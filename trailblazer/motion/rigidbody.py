@@ -12,7 +12,6 @@ NASA/TM-2015-218675):
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -23,14 +22,11 @@ __all__ = [
     "MassProperties",
     "quaternion_multiply",
     "quaternion_derivative",
-    "quaternion_derivative_components",
     "quaternion_from_dcm",
     "dcm_from_quaternion",
-    "dcm_elements",
     "dcm_from_euler_321",
     "euler_321_from_dcm",
     "angular_acceleration",
-    "angular_acceleration_components",
     "rotational_kinetic_energy",
 ]
 
@@ -91,18 +87,8 @@ def quaternion_derivative(q, omega_body):
     """
     q0, q1, q2, q3 = q
     p, r_q, r = omega_body
-    return np.array(quaternion_derivative_components(q0, q1, q2, q3, p, r_q, r))
-
-
-def quaternion_derivative_components(q0, q1, q2, q3, p, r_q, r):
-    """:func:`quaternion_derivative` of (q0, q1, q2, q3) and rates (p, q, r) as four numbers.
-
-    The same operations in the same order (each sum, then its product by 1/2).
-    """
-    return (0.5 * (-q1 * p - q2 * r_q - q3 * r),
-            0.5 * (q0 * p + q2 * r - q3 * r_q),
-            0.5 * (q0 * r_q - q1 * r + q3 * p),
-            0.5 * (q0 * r + q1 * r_q - q2 * p))
+    return 0.5 * np.array([-q1 * p - q2 * r_q - q3 * r, q0 * p + q2 * r - q3 * r_q,
+                           q0 * r_q - q1 * r + q3 * p, q0 * r + q1 * r_q - q2 * p])
 
 
 def dcm_from_quaternion(q):
@@ -114,22 +100,6 @@ def dcm_from_quaternion(q):
         [2 * (q1 * q2 + q0 * q3), 1 - 2 * (q1 * q1 + q3 * q3), 2 * (q2 * q3 - q0 * q1)],
         [2 * (q1 * q3 - q0 * q2), 2 * (q2 * q3 + q0 * q1), 1 - 2 * (q1 * q1 + q2 * q2)],
     ])
-
-
-def dcm_elements(q):
-    """:func:`dcm_from_quaternion` of a 4-element float array ``q`` as nine floats, row by row.
-
-    The same operations in the same order: the squared norm is NumPy's ``q @ q`` (a BLAS
-    dot product, which fuses multiply-adds, so it is kept), its root ``math.sqrt`` (correctly
-    rounded like ``np.sqrt``), then the elements in Python floats. A zero quaternion raises
-    ZeroDivisionError where :func:`dcm_from_quaternion` gives NaN.
-    """
-    norm = math.sqrt(q @ q)
-    q0, q1, q2, q3 = q.tolist()
-    q0, q1, q2, q3 = q0 / norm, q1 / norm, q2 / norm, q3 / norm
-    return (1 - 2 * (q2 * q2 + q3 * q3), 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2),
-            2 * (q1 * q2 + q0 * q3), 1 - 2 * (q1 * q1 + q3 * q3), 2 * (q2 * q3 - q0 * q1),
-            2 * (q1 * q3 - q0 * q2), 2 * (q2 * q3 + q0 * q1), 1 - 2 * (q1 * q1 + q2 * q2))
 
 
 def quaternion_from_dcm(c):
@@ -201,14 +171,8 @@ def angular_acceleration(inertia_kg_m2, omega_body, moment_body):
     ixx, iyy, izz = inertia_kg_m2
     p, q, r = omega_body
     mx, my, mz = moment_body
-    return np.array(angular_acceleration_components(ixx, iyy, izz, p, q, r, mx, my, mz))
-
-
-def angular_acceleration_components(ixx, iyy, izz, p, q, r, mx, my, mz):
-    """:func:`angular_acceleration` as three numbers (the same operations in the same order)."""
-    return ((mx - (izz - iyy) * q * r) / ixx,
-            (my - (ixx - izz) * r * p) / iyy,
-            (mz - (iyy - ixx) * p * q) / izz)
+    return np.array([(mx - (izz - iyy) * q * r) / ixx, (my - (ixx - izz) * r * p) / iyy,
+                     (mz - (iyy - ixx) * p * q) / izz])
 
 
 def rotational_kinetic_energy(inertia_kg_m2, omega_body):

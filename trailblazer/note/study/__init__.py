@@ -5,8 +5,8 @@
 - :mod:`~trailblazer.note.study.afterbody`: antenna geometry of each reading of the boundary
   angle and its afterbody numbers (panel theory)
 - :mod:`~trailblazer.note.study.trajectories`: the reentry runs of one point
-- :mod:`~trailblazer.note.study.batch`: many runs at once (the engine's equations in
-  non-rolling axes, fixed-step RK4, vectorised over runs)
+- :mod:`~trailblazer.note.study.batch`: many runs at once (:mod:`trailblazer.motion.batch`:
+  the engine's equations in non-rolling axes, fixed-step RK4, vectorised over runs)
 - :mod:`~trailblazer.note.study.outputs`: the stated numbers of one run
 - :mod:`~trailblazer.note.study.statements`: the note's statements and their claims
 - :mod:`~trailblazer.note.study.runner`: batches on joblib or Dask, cached, with progress

@@ -1,26 +1,20 @@
-"""Compiled loops of the batched right-hand side (:mod:`trailblazer.note.study.batch`).
+"""Compiled loops of the batched right-hand side (:mod:`trailblazer.motion.batch`).
 
-The batch integrator evaluates the engine's equations for K trajectories at once. In NumPy
-each evaluation was about a hundred array operations on arrays of K elements, so for the
-few tens of runs of a study batch the cost was the calls, not the arithmetic. These Numba
-loops do the arithmetic of one evaluation element by element, in the order the NumPy
-expressions did it (no fast-math, so no reassociation and no fused multiply-add): every
-result is the same double. The transcendental functions (``hypot``, ``arctan2``, ``exp``)
-are not here: NumPy evaluates them between the loops, because its SIMD implementations
-may differ from the C library's that Numba would call in the last bit.
+The batch integrator evaluates the engine's equations in non-rolling axes for K
+trajectories at once; these Numba loops do the arithmetic of one evaluation element by
+element (no fast-math). The transcendental functions (``hypot``, ``arctan2``, ``exp``) are
+evaluated by NumPy between the loops, on whole arrays.
 
 The right-hand-side functions take the state ``y`` of shape (13, K) (SI, see
 :mod:`trailblazer.motion.integrate`) and the tables of
-:class:`~trailblazer.note.study.batch._Atmosphere` and ``_Tables``, packed as tuples.
+:class:`~trailblazer.motion.batch._Atmosphere` and ``_Tables``, packed as tuples.
 A non-finite input gives NaN outputs (the batch then ends that run as "non-finite").
 
 The integrator's own per-step work is here too (:func:`stage_terms`, :func:`advance`,
 :func:`bookkeep`): the Runge-Kutta stage states, the step's combination and finiteness
 check, and the endings, envelope points, exposure altitudes and coarse samples, run by run
-in the order of the NumPy form they replaced (kept in ``benchmarks/bench_batch.py``, which
-hashes every record of notebook 11's study against it; ``tests/test_study_batch.py``
-compares a mixed batch byte for byte). NumPy's ``np.maximum`` and ``np.clip`` propagate
-NaN; so do the loops.
+(``tests/test_study_batch.py`` checks them against the adaptive engine and on a mixed
+batch). NaN propagates through the loops, as through ``np.maximum`` and ``np.clip``.
 """
 
 from __future__ import annotations
@@ -253,7 +247,7 @@ def bookkeep(have_prev2, altitude, alpha, speed, density, temperature, sound, t,
              limits):
     """Endings, envelope, exposure and coarse samples of one step, run by run (in place).
 
-    The NumPy form's masks element by element: a run leaves the table above the table's
+    Element by element: a run leaves the table above the table's
     last angle, lands at or below the floor (time and altitude interpolated to the floor),
     or reaches the time limit; peaks and troughs of the total angle between the samples
     n-2 (``h0``, ``a0``), n-1 (``h1``, ``a1``) and n (from ``have_prev2``) are refined by a
