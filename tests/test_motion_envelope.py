@@ -58,3 +58,32 @@ def test_tail_of_a_monotonic_signal_is_all_of_it():
 def test_tail_rejects_mismatched_input():
     with pytest.raises(ValueError, match="equal length"):
         non_oscillating_tail([1.0, 2.0, 3.0], [1.0, 2.0])
+
+
+def test_dense_envelope_at_80kft_does_not_depend_on_the_output_step():
+    """Model 1's reentry: the envelope at 80 000 ft from turning points located on the
+    integrator's dense output agrees to 1e-4 deg at output steps of 1, 5 and 10 ms, and with
+    the parabola-refined samples of the 1-ms history to 2e-3 deg."""
+    import dataclasses
+    from pathlib import Path
+
+    from trailblazer.motion.envelope import dense_envelope, envelope_at
+    from trailblazer.motion.integrate import simulate
+    from trailblazer.motion.outputs import time_history
+    from trailblazer.motion.scenario import load_scenario
+    from trailblazer.units import FT
+
+    scenario = Path(__file__).resolve().parent.parent / "scenarios" / "trailblazer_model1.toml"
+    base = dataclasses.replace(load_scenario(scenario), altitude_floor_m=78000.0 * FT)
+    values, sampled = {}, None
+    for step in (0.001, 0.005, 0.01):
+        result = simulate(dataclasses.replace(base, output_step_s=step), dense=True)
+        values[step] = np.array(envelope_at(dense_envelope(result), 80000.0))
+        if step == 0.001:
+            h = time_history(result)
+            sampled = np.array(envelope_at(yaw_envelope(
+                h["altitudeMsl_ft"].to_numpy(), h["totalAngleOfAttack_deg"].to_numpy()),
+                80000.0))
+    for step in (0.005, 0.01):
+        np.testing.assert_allclose(values[step], values[0.001], rtol=0, atol=1e-4)
+    np.testing.assert_allclose(values[0.001], sampled, rtol=0, atol=2e-3)

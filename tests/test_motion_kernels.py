@@ -318,3 +318,18 @@ def test_engine_tests_pass_with_the_kernel_as_python():
                            str(ROOT / "tests" / "test_motion_nesc_spheres.py")],
                           cwd=ROOT, env=env, capture_output=True, text=True, timeout=1800)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+
+
+def test_long_time_history_table_has_a_row_per_output_step():
+    """0.99 s at an output step of 1e-6 s: 990 001 rows (t = 0 .. 0.99 s), the table built
+    by the kernel's one compiled loop (its time is in benchmarks/bench_outputs.py)."""
+    from trailblazer.motion.integrate import simulate
+    from trailblazer.motion.outputs import time_history
+    from trailblazer.motion.scenario import load_scenario
+
+    sim = dataclasses.replace(load_scenario(ROOT / "scenarios" / "nesc_case02.toml"),
+                              duration_s=0.99, output_step_s=1e-6)
+    table = time_history(simulate(sim))
+    assert len(table) == 990_001
+    assert table["time"].iloc[-1] == 0.99
+    assert np.all(np.diff(table["time"].to_numpy()) > 0)

@@ -9,16 +9,26 @@ An oscillation of amplitude A and angular frequency w riding on a slow change of
 reverses the sampled angle only while A w > |s|. Once it has decayed below that, the angle
 is monotonic between samples, the envelope has no more points and its maximum and minimum
 coincide with the angle itself: :func:`non_oscillating_tail` returns that stretch.
+
+:func:`dense_envelope` finds the same turning points without output samples: on the
+integrator's continuous solution (:func:`~trailblazer.motion.integrate.simulate` with
+``dense=True``), each is the root of the rate of the total angle, located in time between
+two integrator steps, so it does not depend on the output step.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from trailblazer.motion import kernels
+from trailblazer.units import FT
 from trailblazer.validate import check_range
 
-__all__ = ["yaw_envelope", "envelope_at", "crossing", "side_differences", "summary",
-           "non_oscillating_tail"]
+__all__ = ["yaw_envelope", "dense_envelope", "envelope_at", "crossing", "side_differences",
+           "summary", "non_oscillating_tail"]
+
+#: Half-width of the central difference of the total angle on the dense solution, s.
+RATE_STEP_S = 1e-6
 
 
 def _refine(t, y, i):
@@ -62,6 +72,72 @@ def yaw_envelope(altitude_ft, total_alpha_deg):
     for name, idx in (("max", peaks), ("min", troughs)):
         pts = np.array([_refine(h, a, i) for i in idx]).reshape(-1, 2)
         out[f"{name}_altitude_ft"], out[f"{name}_deg"] = pts[:, 0], pts[:, 1]
+    return out
+
+
+def _angle_and_altitude(sim, data, dense, time_s):
+    """Total angle of attack (deg) and altitude (ft) of the dense solution at ``time_s``."""
+    t = np.atleast_1d(np.asarray(time_s, dtype=float))
+    states = np.ascontiguousarray(dense(t).T.reshape(t.size, 13))
+    work = np.zeros((t.size, kernels.WORK_SIZE))
+    bad = kernels.table(t, states, data, work)
+    if bad >= 0:
+        raise ValueError(f"the state at t = {t[bad]:.6g} s is outside the models of "
+                         f"{sim.name!r} (kernel status)")
+    u, v, w = (work[:, kernels.W.UVW + k] for k in range(3))
+    return np.degrees(np.arctan2(np.hypot(v, w), u)), work[:, kernels.W.H] / FT
+
+
+def dense_envelope(result) -> dict:
+    """Turning points of the total angle of attack on the integrator's continuous solution.
+
+    Each local maximum (minimum) is the root, between two integrator steps, of the rate of
+    the total angle (a central difference of +-:data:`RATE_STEP_S` on the dense solution),
+    found by Brent's method to 1e-12 s; its angle and altitude are the solution's there.
+
+    Parameters
+    ----------
+    result : trailblazer.motion.integrate.SimulationResult
+        From ``simulate(sim, dense=True)``.
+
+    Returns
+    -------
+    dict
+        As :func:`yaw_envelope`, plus ``max_time_s`` and ``min_time_s``.
+
+    Raises
+    ------
+    ValueError
+        If ``result`` holds no dense solution, or its model is external to the kernel.
+    """
+    from scipy.optimize import brentq
+
+    dense, sim = result.dense, result.simulation
+    if dense is None:
+        raise ValueError("result has no dense solution: run simulate(sim, dense=True)")
+    data = kernels.pack(sim)
+    if kernels.is_external(data):
+        raise ValueError("dense_envelope needs models the kernel evaluates itself")
+    t0, t1 = float(dense.t_min), float(dense.t_max)
+    grid = np.asarray(dense.ts, dtype=float)
+    grid = grid[(grid > t0 + RATE_STEP_S) & (grid < t1 - RATE_STEP_S)]
+
+    def rates(t):
+        t = np.atleast_1d(t)
+        a = _angle_and_altitude(sim, data, dense, np.concatenate([t - RATE_STEP_S,
+                                                                  t + RATE_STEP_S]))[0]
+        return (a[t.size:] - a[:t.size]) / (2.0 * RATE_STEP_S)
+
+    rate = rates(grid)
+    out = {}
+    for name, turning in (("max", (rate[:-1] > 0) & (rate[1:] <= 0)),
+                          ("min", (rate[:-1] < 0) & (rate[1:] >= 0))):
+        times = [brentq(lambda t: float(rates(t)[0]), grid[k], grid[k + 1], xtol=1e-12)
+                 for k in np.flatnonzero(turning)]
+        angle, altitude = _angle_and_altitude(sim, data, dense, np.array(times)) if times \
+            else (np.zeros(0), np.zeros(0))
+        out[f"{name}_altitude_ft"], out[f"{name}_deg"] = altitude, angle
+        out[f"{name}_time_s"] = np.array(times, dtype=float)
     return out
 
 

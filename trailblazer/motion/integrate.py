@@ -265,13 +265,19 @@ def start_problems(sim) -> list:
 
 @dataclass(frozen=True)
 class SimulationResult:
-    """Output of :func:`simulate`: time (s), state rows (n, 13), why it stopped, solver stats."""
+    """Output of :func:`simulate`: time (s), state rows (n, 13), why it stopped, solver stats.
+
+    ``dense`` is the integrator's continuous solution (``scipy.integrate.OdeSolution``: the
+    state at any time between 0 and the end) when :func:`simulate` was asked for it, else
+    None; :func:`trailblazer.motion.envelope.dense_envelope` reads it.
+    """
 
     simulation: Simulation
     time_s: np.ndarray
     state: np.ndarray
     status: str
     n_function_evaluations: int
+    dense: object = None
 
 
 def euler_for_flight_path(flight_path_from_vertical_rad, heading_rad, alpha_rad, beta_rad=0.0):
@@ -434,7 +440,8 @@ def derivatives(time_s, y, sim: Simulation):
     return entry[1](time_s, np.asarray(y, dtype=float))
 
 
-def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0) -> SimulationResult:
+def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0,
+             dense: bool = False) -> SimulationResult:
     """Integrate ``sim`` from t = 0 to ``duration_s`` or the first altitude event.
 
     Parameters
@@ -446,6 +453,9 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0) -
         states, not trial evaluations).
     progress_interval_s : float
         Simulated seconds between progress calls.
+    dense : bool
+        Keep the integrator's continuous solution in ``result.dense`` (the steps' DOP853
+        interpolants; about 0.7 kB per step).
 
     Returns
     -------
@@ -513,7 +523,8 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0) -
     events.append(step_watch)
 
     n_out = output_rows(sim.duration_s, sim.output_step_s) - 1
-    t_eval = np.arange(n_out + 1) * sim.output_step_s
+    # k * step can round past the duration (e.g. 99 000 * 1e-5 s > 0.99 s): held at it
+    t_eval = np.minimum(np.arange(n_out + 1) * sim.output_step_s, sim.duration_s)
     if t_eval[-1] < sim.duration_s - 1e-12:
         t_eval = np.append(t_eval, sim.duration_s)
 
@@ -523,7 +534,7 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0) -
         right_hand_side(sim), (0.0, sim.duration_s), y0, method=settings.method,
         t_eval=t_eval,
         rtol=settings.rtol, atol=settings.atol_vector(), max_step=settings.max_step_s,
-        events=events, dense_output=False,
+        events=events, dense_output=dense,
     )
     time_s, state = solution.t, solution.y.T
 
@@ -531,7 +542,8 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0) -
         rows = state.copy()
         if rows.size:
             rows[:, 6:10] /= np.linalg.norm(rows[:, 6:10], axis=1, keepdims=True)
-        return SimulationResult(sim, time_s, rows, status, int(solution.nfev))
+        return SimulationResult(sim, time_s, rows, status, int(solution.nfev),
+                                solution.sol if dense else None)
 
     if not solution.success:
         last = (f" (last output row t = {time_s[-1]:.6g} s, altitude "
