@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from trailblazer.motion import kernels
 from trailblazer.units import FT
 from trailblazer.validate import check_range
 
@@ -77,6 +76,8 @@ def yaw_envelope(altitude_ft, total_alpha_deg):
 
 def _angle_and_altitude(sim, data, dense, time_s):
     """Total angle of attack (deg) and altitude (ft) of the dense solution at ``time_s``."""
+    from trailblazer.motion import kernels
+
     t = np.atleast_1d(np.asarray(time_s, dtype=float))
     states = np.ascontiguousarray(dense(t).T.reshape(t.size, 13))
     work = np.zeros((t.size, kernels.WORK_SIZE))
@@ -111,6 +112,8 @@ def dense_envelope(result) -> dict:
         If ``result`` holds no dense solution, or its model is external to the kernel.
     """
     from scipy.optimize import brentq
+
+    from trailblazer.motion import kernels
 
     dense, sim = result.dense, result.simulation
     if dense is None:
