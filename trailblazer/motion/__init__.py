@@ -10,7 +10,10 @@ Generic: it knows no particular vehicle; it imports only :mod:`trailblazer.atmos
 - :mod:`~trailblazer.motion.wind`: constant wind and linear wind shear
 - :mod:`~trailblazer.motion.aero`: NESC brick damping, drag along the air velocity (CD or
   CD(Mach)), axisymmetric CA/CN/x_cp tables + Cmq
+- :mod:`~trailblazer.motion.kernels`: the one compiled right-hand side of every model
 - :mod:`~trailblazer.motion.integrate`: equations of motion, ``solve_ivp``, events, guards
+- :mod:`~trailblazer.motion.batch`: many reentries at once, fixed-step RK4 in non-rolling
+  axes (:mod:`~trailblazer.motion.batch_kernels`), for the reconstruction study
 - :mod:`~trailblazer.motion.outputs`: NESC-named time histories
 - :mod:`~trailblazer.motion.scenario`: TOML scenario files and the ``simulate`` command
 - :mod:`~trailblazer.motion.scenario_environment`: the [planet], [atmosphere], [wind] and
