@@ -209,8 +209,12 @@ def side_differences(envelope_a, envelope_b, altitudes_ft) -> tuple[float, float
     return (max(abs(a[1] - b[1]) for a, b in at), max(abs(a[0] - b[0]) for a, b in at))
 
 
-def summary(history, at_altitude_ft: float = 80000.0) -> dict:
+def summary(history, at_altitude_ft: float = 80000.0, envelope: dict | None = None) -> dict:
     """Key numbers of one reentry run (the note's statements of p. 9).
+
+    ``envelope`` (e.g. :func:`dense_envelope`) replaces the envelope of the samples
+    (:func:`yaw_envelope`); the largest total angle is then the larger of the samples' and
+    the envelope's.
 
     Returns
     -------
@@ -224,14 +228,14 @@ def summary(history, at_altitude_ft: float = 80000.0) -> dict:
     h = history["altitudeMsl_ft"].to_numpy()
     alpha = history["totalAngleOfAttack_deg"].to_numpy()
     q = history["dynamicPressure_lbf_ft2"].to_numpy()
-    env = yaw_envelope(h, alpha)
+    env = yaw_envelope(h, alpha) if envelope is None else envelope
     top, bottom = envelope_at(env, at_altitude_ft)
     i_q = int(np.argmax(q))
     i_neck = int(np.argmin(env["max_deg"]))
     return {
         "envelope_max_deg_at": top,
         "envelope_min_deg_at": bottom,
-        "max_total_alpha_deg": float(alpha.max()),
+        "max_total_alpha_deg": float(max(alpha.max(), np.max(env["max_deg"], initial=-np.inf))),
         "max_q_lbf_ft2": float(q[i_q]),
         "max_q_altitude_ft": float(h[i_q]),
         "neck_altitude_ft": float(env["max_altitude_ft"][i_neck]),

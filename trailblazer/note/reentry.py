@@ -27,7 +27,7 @@ from trailblazer.geometry.mesh import revolve
 from trailblazer.geometry.shapes import Configuration
 from trailblazer.motion import rigidbody
 from trailblazer.motion.aero import AxisymmetricTableAero
-from trailblazer.motion.envelope import non_oscillating_tail, yaw_envelope
+from trailblazer.motion.envelope import dense_envelope, non_oscillating_tail, yaw_envelope
 from trailblazer.motion.integrate import (
     InitialState,
     IntegratorSettings,
@@ -293,13 +293,17 @@ def precession_cone(simulation: Simulation) -> dict:
 def run_case(model: str, theory: dict, *, cn_factor: float | None = None,
              cmq_per_rad: float | None = None, yawing_velocity_rad_s: float | None = None,
              diameter_ft: float | None = None, altitude_floor_ft: float = GROUND_FLOOR_FT,
-             rtol: float = 1e-8, output_step_s: float = 0.005, inputs: TableIInputs | None = None):
+             rtol: float = 1e-8, output_step_s: float = 0.005, inputs: TableIInputs | None = None,
+             dense: bool = False):
     """Run one reentry of ``model`` and return its NESC-named time history (DataFrame).
 
     Defaults: Table I inputs, the note's CN reduction
     (:func:`trailblazer.note.conditions.cn_slope_factor`), Table I's Cmq and yawing
     velocity, the theory's base diameter, and a run to the ground (:data:`GROUND_FLOOR_FT`,
-    the bottom of the note's Fig. 11 axis).
+    the bottom of the note's Fig. 11 axis). With ``dense``, ``history.attrs["envelope"]``
+    holds the total-yaw envelope from the integrator's continuous solution
+    (:func:`trailblazer.motion.envelope.dense_envelope`: turning points located in time), so
+    the envelope does not depend on the output step.
     """
 
     inputs = inputs or table1_inputs(model)
@@ -310,7 +314,11 @@ def run_case(model: str, theory: dict, *, cn_factor: float | None = None,
     sim = reentry_simulation(inputs, aero, altitude_floor_ft=altitude_floor_ft, rtol=rtol,
                              output_step_s=output_step_s,
                              yawing_velocity_rad_s=yawing_velocity_rad_s)
-    return time_history(simulate(sim))
+    result = simulate(sim, dense=dense)
+    history = time_history(result)
+    if dense:
+        history.attrs["envelope"] = dense_envelope(result)
+    return history
 
 
 def scenario_toml(model: str, theory: dict, *, cn_factor: float | None = None,
