@@ -1,4 +1,4 @@
-"""Command line: ``python -m trailblazer {build, claims, simulate, study}``."""
+"""Command line: ``python -m trailblazer {build, claims, simulate, aero, study}``."""
 
 from __future__ import annotations
 
@@ -50,6 +50,12 @@ def _positive_int(text: str) -> int:
 
 def _simulate(args) -> int:
     return simulate_command(args.scenario, args.output, progress=not args.quiet)
+
+
+def _aero(args) -> int:
+    from trailblazer.aerotable.command import aero_command
+
+    return aero_command(args.body, args.output, args.scenario)
 
 
 def _study(args) -> int:
@@ -163,6 +169,19 @@ def main(argv: list[str] | None = None) -> int:
     simulate.add_argument("-o", "--output", type=Path, required=True, help="time-history CSV")
     simulate.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     simulate.set_defaults(run=_simulate)
+
+    aero = commands.add_parser(
+        "aero", help="coefficient table of a body file (any body of revolution or closed mesh)",
+        description="Newtonian coefficients of a body file (TOML): exact shadow and panel "
+                    "with its error estimate for a body of revolution, six coefficients for "
+                    "a mesh; --scenario writes the [aero] table of a scenario for simulate.",
+        epilog="exit codes: 0 table written; 2 bad body file, output or scenario, nothing "
+               "written; 4 the table could not be written; 130 interrupted")
+    aero.add_argument("body", type=Path, help="body TOML file")
+    aero.add_argument("-o", "--output", type=Path, required=True, help="coefficient table CSV")
+    aero.add_argument("--scenario", type=Path, default=None, metavar="SCENARIO.toml",
+                      help="existing scenario file whose [aero] table is replaced")
+    aero.set_defaults(run=_aero)
 
     study = commands.add_parser(
         "study", help="reconstruction study: which reading of the lost inputs reproduces the note")

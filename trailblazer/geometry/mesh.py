@@ -162,12 +162,22 @@ def _outline(config: Configuration, n_along: int, n_around: int):
     return np.vstack(points), laws, comps
 
 
+def _outline_scale(config, pts):
+    """Size of the body for the on-axis test: overall length or base diameter of a
+    Configuration, else the larger of the outline's axial extent and diameter."""
+    if isinstance(config, Configuration):
+        return max(config.overall_length, config.body.base_diameter)
+    return max(float(np.ptp(pts[:, 0])), 2.0 * float(np.abs(pts[:, 1]).max()))
+
+
 def revolve(config: Configuration, n_around: int = 96, n_along: int = 48) -> TriMesh:
     """Closed mesh of a configuration by revolving its outline about the x axis.
 
     Parameters
     ----------
-    config : trailblazer.geometry.Configuration
+    config : trailblazer.geometry.Configuration or object with ``segments()``
+        The outline (:meth:`Configuration.segments`, or a
+        :class:`trailblazer.geometry.pieces.PieceBody`).
     n_around : int
         Vertices per ring, an integer >= 3.
     n_along : int
@@ -181,7 +191,7 @@ def revolve(config: Configuration, n_around: int = 96, n_along: int = 48) -> Tri
     pts, laws, comps = _outline(config, n_along, n_around)
     phi = 2.0 * math.pi * np.arange(n_around) / n_around
     cos, sin = np.cos(phi), np.sin(phi)
-    scale = max(config.overall_length, config.body.base_diameter)
+    scale = _outline_scale(config, pts)
     on_axis = np.abs(pts[:, 1]) <= 1e-12 * scale
 
     vertices, rings = [], []

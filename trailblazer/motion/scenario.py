@@ -37,7 +37,6 @@ import math
 import os
 import sys
 import tempfile
-import tomllib
 from pathlib import Path
 
 from trailblazer.motion.aero import AxisymmetricTableAero, NoAero, RateDamping
@@ -60,6 +59,7 @@ from trailblazer.motion.scenario_environment import (
     planet_from_table,
     wind_from_table,
 )
+from trailblazer.tomlfile import TableReader, read_toml
 from trailblazer.units import FT, SLUG, SLUG_FT2, STANDARD_GRAVITY_FT_S2
 
 __all__ = [
@@ -74,92 +74,15 @@ __all__ = [
 ]
 
 
-_NUMBER = (int, float)
-
 
 class ScenarioError(ValueError):
     """A malformed scenario; the message names the file, the key and the problem."""
 
 
-class _Reader:
-    """Typed, range-checked access to a TOML table that remembers which keys were used."""
+class _Reader(TableReader):
+    """The scenario files' :class:`~trailblazer.tomlfile.TableReader`: raises ScenarioError."""
 
-    def __init__(self, source, data, prefix=""):
-        self.source, self.data, self.prefix, self.used = source, data, prefix, set()
-
-    def fail(self, key, problem):
-        raise ScenarioError(f"{self.source}: key '{self.prefix}{key}': {problem}")
-
-    def has(self, key):
-        return key in self.data
-
-    def table(self, key, required=True):
-        if key not in self.data:
-            if required:
-                self.fail(key, "missing table")
-            return _Reader(self.source, {}, f"{self.prefix}{key}.")
-        self.used.add(key)
-        value = self.data[key]
-        if not isinstance(value, dict):
-            self.fail(key, f"must be a table, got {type(value).__name__}")
-        return _Reader(self.source, value, f"{self.prefix}{key}.")
-
-    def get(self, key, kind, default=None, required=False):
-        if key not in self.data:
-            if required:
-                self.fail(key, "missing (required)")
-            return default
-        self.used.add(key)
-        value = self.data[key]
-        if kind is float:
-            if isinstance(value, bool) or not isinstance(value, _NUMBER):
-                self.fail(key, f"must be a number, got {type(value).__name__} {value!r}")
-            value = float(value)
-            if not math.isfinite(value):
-                self.fail(key, f"must be finite, got {value}")
-        elif kind is str:
-            if not isinstance(value, str):
-                self.fail(key, f"must be a string, got {type(value).__name__} {value!r}")
-        return value
-
-    def number(self, key, lower=-math.inf, upper=math.inf, default=None, required=False,
-               strict_lower=False):
-        if key not in self.data and not required:
-            return default
-        value = self.get(key, float, default, required)
-        if value < lower or value > upper or (strict_lower and value == lower):
-            low = "(" if strict_lower else "["
-            self.fail(key, f"must be in {low}{lower}, {upper}], got {value}")
-        return value
-
-    def vector(self, key, length=3, required=False, default=None):
-        if key not in self.data:
-            if required:
-                self.fail(key, "missing (required)")
-            return default
-        self.used.add(key)
-        value = self.data[key]
-        if not isinstance(value, list) or (length and len(value) != length):
-            self.fail(key, f"must be a list of {length or 'some'} numbers, got {value!r}")
-        out = []
-        for item in value:
-            if isinstance(item, bool) or not isinstance(item, _NUMBER):
-                self.fail(key, f"must hold numbers only, got {item!r}")
-            out.append(float(item))
-        if not all(math.isfinite(v) for v in out):
-            self.fail(key, f"must hold finite numbers, got {value!r}")
-        return tuple(out)
-
-    def choice(self, key, choices, default=None, required=False):
-        value = self.get(key, str, default, required)
-        if value not in choices:
-            self.fail(key, f"must be one of {sorted(choices)}, got {value!r}")
-        return value
-
-    def finish(self):
-        unknown = sorted(set(self.data) - self.used)
-        if unknown:
-            self.fail(unknown[0], f"unknown key (allowed keys used here: {sorted(self.used)})")
+    error = ScenarioError
 
 
 def _aero(reader):
@@ -359,8 +282,6 @@ def parse_scenario(data: dict, source: str = "<scenario>") -> Simulation:
         raise ScenarioError(f"{source}: {exc}") from None
 
 
-_BOM = b"\xef\xbb\xbf"
-
 
 def load_scenario(path) -> Simulation:
     """Read and validate a TOML scenario file; see the module docstring for the keys.
@@ -372,27 +293,7 @@ def load_scenario(path) -> Simulation:
         be read (missing, a directory, no permission), is not UTF-8 text or not valid TOML.
     """
     path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise ScenarioError(f"{path}: file not found") from None
-    except IsADirectoryError:
-        raise ScenarioError(f"{path}: is a directory, not a scenario file") from None
-    except OSError as exc:
-        raise ScenarioError(f"{path}: cannot be read: {exc.strerror or exc}") from None
-    if raw.startswith(_BOM):
-        raise ScenarioError(f"{path}: starts with a UTF-8 byte-order mark (BOM), which TOML "
-                            "does not allow; save the file as UTF-8 without BOM")
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = raw[:exc.start].count(b"\n") + 1
-        raise ScenarioError(f"{path}: not UTF-8 text (byte 0x{raw[exc.start]:02x} at line "
-                            f"{line}); a scenario is a TOML text file") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+    data = read_toml(path, ScenarioError, what="scenario file")
     return parse_scenario(data, source=path.name)
 
 
