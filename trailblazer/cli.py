@@ -55,7 +55,8 @@ def _simulate(args) -> int:
 def _aero(args) -> int:
     from trailblazer.aerotable.command import aero_command
 
-    return aero_command(args.body, args.output, args.scenario)
+    return aero_command(args.body, args.output, args.scenario, workers=args.workers,
+                        scheduler=args.scheduler)
 
 
 def _study(args) -> int:
@@ -181,6 +182,11 @@ def main(argv: list[str] | None = None) -> int:
     aero.add_argument("-o", "--output", type=Path, required=True, help="coefficient table CSV")
     aero.add_argument("--scenario", type=Path, default=None, metavar="SCENARIO.toml",
                       help="existing scenario file whose [aero] table is replaced")
+    aero.add_argument("--workers", type=_positive_int, default=1,
+                      help="local worker processes sharing the angles (default 1)")
+    aero.add_argument("--scheduler", default=None, metavar="ADDR",
+                      help="Dask scheduler address (tcp://host:8786); default "
+                           "$TRAILBLAZER_DASK_SCHEDULER, else local workers")
     aero.set_defaults(run=_aero)
 
     study = commands.add_parser(

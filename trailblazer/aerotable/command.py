@@ -11,8 +11,12 @@ from trailblazer.aerotable.table import coefficient_table, header_lines, write_t
 __all__ = ["aero_command"]
 
 
-def aero_command(body_path, output_path, scenario_path=None) -> int:
+def aero_command(body_path, output_path, scenario_path=None, *, workers=1,
+                 scheduler=None) -> int:
     """Command-line entry: the coefficient table of a body file, optionally its flight table.
+
+    ``workers`` local processes (or the Dask cluster at ``scheduler``) share the sweep
+    (:func:`trailblazer.aerotable.table.coefficient_table`).
 
     Returns
     -------
@@ -35,7 +39,7 @@ def aero_command(body_path, output_path, scenario_path=None) -> int:
         return 2
     start = time.perf_counter()
     try:
-        table, info = coefficient_table(spec)
+        table, info = coefficient_table(spec, workers=workers, scheduler=scheduler)
     except KeyboardInterrupt:
         print(f"error: {spec.name}: interrupted; nothing written", file=sys.stderr)
         return 130

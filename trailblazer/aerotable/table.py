@@ -27,6 +27,7 @@ import pandas as pd
 
 from trailblazer.aero import attitude, exact_shadow, panel
 from trailblazer.aero.pressure_laws import BODY_COMPONENTS, KINDS
+from trailblazer.executors import run_tasks
 from trailblazer.geometry.mesh import revolve
 from trailblazer.geometry.shapes import Segment
 
@@ -67,15 +68,47 @@ def _xcp(spec, cn, cm):
     return np.where(np.abs(cn) < _CN_ZERO, np.nan, x)
 
 
-def _revolution_table(spec):
+def _chunks(values, workers):
+    """``values`` in about 2 ``workers`` contiguous pieces (one piece for one worker)."""
+    values = np.asarray(values, dtype=float)
+    pieces = 1 if workers == 1 else min(len(values), 2 * workers)
+    return [c for c in np.array_split(values, pieces) if len(c)]
+
+
+def _revolution_task(kind, spec, alpha):
+    """One piece of a body of revolution's sweep: ``"exact"``, ``"fine"`` or ``"coarse"``."""
+    reference = (spec.moment_center[0], spec.ref_area, spec.ref_length)
+    if kind == "exact":
+        r = exact_shadow.coefficients(_exact_segments(spec.laws, spec.body.segments()), alpha,
+                                      spec.laws.cp_max, *reference)
+        return {k: np.atleast_1d(r[k]) for k in (*_KEYS, "error_estimate")}
+    counts = (spec.n_around, spec.n_along) if kind == "fine" else \
+        (spec.n_around // 2, spec.n_along // 2)
+    r = panel.coefficients(revolve(spec.body, *counts), alpha, None, *reference,
+                           laws=spec.laws)
+    return {k: np.atleast_1d(r[k]) for k in _KEYS}
+
+
+def _joined(parts):
+    return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+
+
+def _revolution_table(spec, workers, scheduler):
     alpha = np.asarray(spec.alpha_deg, dtype=float)
     segments = spec.body.segments()
-    reference = (spec.moment_center[0], spec.ref_area, spec.ref_length)
+    kinds = ["fine", "coarse"]
+    exact_ok = exact_available(spec.laws, segments)
+    if exact_ok:
+        kinds.insert(0, "exact")
+    chunks = _chunks(alpha, workers)
+    tasks = [(kind, spec, chunk) for kind in kinds for chunk in chunks]
+    results = run_tasks(_revolution_task, tasks, workers=workers, scheduler=scheduler)
+    by_kind = {kind: _joined(results[i * len(chunks):(i + 1) * len(chunks)])
+               for i, kind in enumerate(kinds)}
     columns = {"alpha_deg": alpha}
     info = {}
-    if exact_available(spec.laws, segments):
-        exact = exact_shadow.coefficients(_exact_segments(spec.laws, segments), alpha,
-                                          spec.laws.cp_max, *reference)
+    if exact_ok:
+        exact = by_kind["exact"]
         for key in _KEYS:
             columns[f"{key}_exact"] = exact[key]
         columns[f"xcp_exact_{spec.unit}"] = _xcp(spec, exact["CN"], exact["Cm"])
@@ -85,26 +118,32 @@ def _revolution_table(spec):
             columns[key] = np.full(len(alpha), np.nan)
         info["exact"] = (f"not available: law set {spec.laws.name!r} is not a K sin^2 law "
                          "with the Newtonian shadow on every surface")
-    fine_mesh = revolve(spec.body, spec.n_around, spec.n_along)
-    coarse_mesh = revolve(spec.body, spec.n_around // 2, spec.n_along // 2)
-    fine = panel.coefficients(fine_mesh, alpha, None, *reference, laws=spec.laws)
-    coarse = panel.coefficients(coarse_mesh, alpha, None, *reference, laws=spec.laws)
+    fine, coarse = by_kind["fine"], by_kind["coarse"]
     for key in _KEYS:
         columns[f"{key}_panel"] = fine[key]
     columns[f"xcp_panel_{spec.unit}"] = _xcp(spec, fine["CN"], fine["Cm"])
     for key in _KEYS:
         columns[f"{key}_panel_error"] = np.abs(fine[key] - coarse[key]) / 3.0
+    n_fine = len(revolve(spec.body, spec.n_around, spec.n_along).faces)
+    n_coarse = len(revolve(spec.body, spec.n_around // 2, spec.n_along // 2).faces)
     info["mesh"] = (f"revolved outline, {spec.n_around} around x {spec.n_along} along, "
-                    f"{len(fine_mesh.faces)} faces; error estimate from {spec.n_around // 2} x "
-                    f"{spec.n_along // 2} ({len(coarse_mesh.faces)} faces)")
+                    f"{n_fine} faces; error estimate from {spec.n_around // 2} x "
+                    f"{spec.n_along // 2} ({n_coarse} faces)")
     return pd.DataFrame(columns), info
 
 
-def _mesh_table(spec):
+def _mesh_task(spec, alpha, beta):
+    """One piece of a mesh's sweep: the attitude panel method at (alpha, beta) pairs."""
+    return attitude.coefficients(spec.mesh, alpha, beta, spec.laws, spec.moment_center,
+                                 spec.ref_area, spec.ref_length)
+
+
+def _mesh_table(spec, workers, scheduler):
     alpha, beta = np.meshgrid(np.asarray(spec.alpha_deg, dtype=float),
                               np.asarray(spec.beta_deg, dtype=float), indexing="ij")
-    result = attitude.coefficients(spec.mesh, alpha.ravel(), beta.ravel(), spec.laws,
-                                   spec.moment_center, spec.ref_area, spec.ref_length)
+    index = _chunks(np.arange(alpha.size), workers)
+    tasks = [(spec, alpha.ravel()[i.astype(int)], beta.ravel()[i.astype(int)]) for i in index]
+    result = _joined(run_tasks(_mesh_task, tasks, workers=workers, scheduler=scheduler))
     columns = {"alpha_deg": result["alpha_deg"], "beta_deg": result["beta_deg"]}
     for key in ("CN", "CA", "Cm", "CY", "Cn", "Cl"):
         columns[key] = result[key]
@@ -115,8 +154,17 @@ def _mesh_table(spec):
     return pd.DataFrame(columns), info
 
 
-def coefficient_table(spec):
+def coefficient_table(spec, *, workers=1, scheduler=None):
     """The table of a :class:`~trailblazer.aerotable.bodyfile.BodySpec` and notes on it.
+
+    Parameters
+    ----------
+    spec : trailblazer.aerotable.bodyfile.BodySpec
+    workers : int
+        Local processes for the sweep (>= 1; 1: in this process). The angles are split in
+        contiguous pieces, each computed independently (:func:`trailblazer.executors.run_tasks`).
+    scheduler : str, optional
+        Dask scheduler address: the pieces run on that cluster instead.
 
     Returns
     -------
@@ -132,7 +180,9 @@ def coefficient_table(spec):
         ``"mesh"`` (and ``"exact"`` when the exact shadow does not apply): text for the
         file's header.
     """
-    return _mesh_table(spec) if spec.is_mesh else _revolution_table(spec)
+    if spec.is_mesh:
+        return _mesh_table(spec, workers, scheduler)
+    return _revolution_table(spec, workers, scheduler)
 
 
 def header_lines(spec, info) -> list[str]:
