@@ -42,3 +42,6 @@ parts:
           - file: notebooks/11_reconstruction
       - file: notebooks/99_scorecard
       - file: notebooks/09_explorer
+  - caption: Beyond the note
+    chapters:
+      - file: own_body

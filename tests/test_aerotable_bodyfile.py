@@ -148,3 +148,17 @@ def test_capsule_body_to_table_to_flight(tmp_path, capsys):
     expected = -first["dynamicPressure_lbf_ft2"] * aero["reference_area_ft2"] * ca
     assert first["aero_bodyForce_lbf_X"] == pytest.approx(expected, rel=1e-6)
     capsys.readouterr()
+
+
+def test_readme_body_example_is_the_capsule_body_file():
+    """The README's body-file example parses and describes bodies/capsule.toml's body."""
+    from trailblazer.aerotable.bodyfile import parse_body
+
+    text = (BODIES.parent / "README.md").read_text()
+    block = next(b.split("```", 1)[0] for b in text.split("```toml\n")[1:] if "[body]" in b)
+    example = parse_body(tomllib.loads(block), source="README.md")
+    capsule = load_body_file(BODIES / "capsule.toml")
+    assert example.body.segments() == capsule.body.segments()
+    assert example.laws == capsule.laws and example.alpha_deg == capsule.alpha_deg
+    assert example.moment_center == capsule.moment_center
+    assert example.ref_area == capsule.ref_area and example.ref_length == capsule.ref_length
