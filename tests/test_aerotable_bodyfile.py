@@ -162,3 +162,19 @@ def test_readme_body_example_is_the_capsule_body_file():
     assert example.laws == capsule.laws and example.alpha_deg == capsule.alpha_deg
     assert example.moment_center == capsule.moment_center
     assert example.ref_area == capsule.ref_area and example.ref_length == capsule.ref_length
+
+
+def test_command_refuses_to_write_over_its_inputs(tmp_path, capsys):
+    body = tmp_path / "box.toml"
+    shutil.copy(BODIES / "box.toml", body)
+    shutil.copy(BODIES / "box.stl", tmp_path / "box.stl")
+    scenario = tmp_path / "flight.toml"
+    shutil.copy(BODIES / "capsule_flight.toml", scenario)
+    before = scenario.read_text()
+    assert aero_command(body, body) == 2
+    assert "is the body file itself" in capsys.readouterr().err
+    assert aero_command(body, scenario, scenario) == 2
+    assert "is the scenario file itself" in capsys.readouterr().err
+    assert scenario.read_text() == before
+    assert aero_command(body, tmp_path / "t.csv", tmp_path / "missing.toml") == 2
+    assert "scenario file not found" in capsys.readouterr().err

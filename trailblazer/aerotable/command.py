@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sys
 import time
+from pathlib import Path
 
 from trailblazer.aerotable.bodyfile import load_body_file
 from trailblazer.aerotable.table import coefficient_table, header_lines, write_table
@@ -30,10 +31,16 @@ def aero_command(body_path, output_path, scenario_path=None, *, workers=1,
 
     try:
         spec = load_body_file(body_path)
+        if Path(output_path).resolve() == Path(body_path).resolve():
+            raise ValueError(f"output {output_path} is the body file itself; refusing to "
+                             "overwrite the input (give another -o path)")
         output_path = check_output_path(output_path, body_path)
-        if scenario_path is not None and not scenario_path.is_file():
-            raise ValueError(f"{scenario_path}: scenario file not found (--scenario replaces "
-                             "the [aero] table of an existing scenario)")
+        if scenario_path is not None:
+            scenario_path = Path(scenario_path)
+            if not scenario_path.is_file():
+                raise ValueError(f"{scenario_path}: scenario file not found (--scenario "
+                                 "replaces the [aero] table of an existing scenario)")
+            check_output_path(output_path, scenario_path)
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
