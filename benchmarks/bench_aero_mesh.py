@@ -97,6 +97,10 @@ def main() -> int:
         spec = load_body_file(path)
         table, _ = coefficient_table(spec, workers=args.workers)
         wall = time.perf_counter() - start
+        # the same sweep in this process: CPU seconds, which the machine's load moves less
+        cpu_start = time.process_time()
+        coefficient_table(load_body_file(path), workers=1)
+        cpu = time.process_time() - cpu_start
     n_faces = len(spec.mesh.faces)
     note_s, note_faces = note_sweep()
     per_stl = wall / (n_faces * len(ALPHA)) * 1e6
@@ -104,6 +108,8 @@ def main() -> int:
     print(f"STL mesh: {n_faces} faces, {len(table)} angles, {args.workers} workers: "
           f"{wall:.1f} s (goal <= {GOAL_S:.0f} s on 2 cores: "
           f"{'met' if wall <= GOAL_S else 'NOT met'})")
+    print(f"the same sweep in one process: {cpu:.1f} CPU s, so about {cpu / 2:.1f} s on two "
+          "idle cores (plus worker start-up)")
     print(f"note's model 1 configurations (PANEL_MESH {PANEL_MESH[0]} x {PANEL_MESH[1]}, "
           f"{note_faces} faces in all), 181 angles, 1 process: {note_s:.1f} s")
     print(f"time per face and angle: STL {per_stl:.3f} us (wall, {args.workers} workers), "

@@ -177,7 +177,7 @@ def main(argv: list[str] | None = None) -> int:
                     "with its error estimate for a body of revolution, six coefficients for "
                     "a mesh; --scenario writes the [aero] table of a scenario for simulate.",
         epilog="exit codes: 0 table written; 2 bad body file, output or scenario, nothing "
-               "written; 4 the table could not be written; 130 interrupted")
+               "written; 4 the table or scenario could not be written; 130 interrupted")
     aero.add_argument("body", type=Path, help="body TOML file")
     aero.add_argument("-o", "--output", type=Path, required=True, help="coefficient table CSV")
     aero.add_argument("--scenario", type=Path, default=None, metavar="SCENARIO.toml",

@@ -23,10 +23,10 @@ def aero_command(body_path, output_path, scenario_path=None, *, workers=1,
     -------
     int
         0: table written (and the scenario's ``[aero]`` table replaced); 2: a bad body file,
-        output path or scenario file (nothing written); 4: the table could not be written;
-        130: interrupted.
+        output path or scenario file, or a table the scenario cannot take (nothing
+        written); 4: the table or the scenario could not be written; 130: interrupted.
     """
-    from trailblazer.aerotable.scenario_aero import write_scenario_aero
+    from trailblazer.aerotable.scenario_aero import scenario_text, write_scenario_aero
     from trailblazer.motion.scenario import check_output_path
 
     try:
@@ -53,6 +53,13 @@ def aero_command(body_path, output_path, scenario_path=None, *, workers=1,
     except ValueError as exc:
         print(f"error: {spec.source}: {exc}", file=sys.stderr)
         return 2
+    text = None
+    if scenario_path is not None:
+        try:
+            text = scenario_text(spec, table, scenario_path)
+        except ValueError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
     try:
         write_table(table, header_lines(spec, info), output_path)
     except OSError as exc:
@@ -63,10 +70,11 @@ def aero_command(body_path, output_path, scenario_path=None, *, workers=1,
           f"{output_path}", file=sys.stderr)
     if scenario_path is not None:
         try:
-            write_scenario_aero(spec, table, scenario_path)
-        except ValueError as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return 2
+            write_scenario_aero(spec, table, scenario_path, text)
+        except OSError as exc:
+            print(f"error: {scenario_path}: could not be written: {exc.strerror or exc}",
+                  file=sys.stderr)
+            return 4
         print(f"{spec.name}: [aero] table written into {scenario_path}; fly it with "
               f"python -m trailblazer simulate {scenario_path} -o FLIGHT.csv", file=sys.stderr)
     return 0

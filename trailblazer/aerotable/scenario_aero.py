@@ -36,7 +36,7 @@ from trailblazer.motion.scenario import ScenarioError, parse_scenario
 from trailblazer.tomlfile import read_toml
 from trailblazer.units import FT
 
-__all__ = ["aero_table_toml", "write_scenario_aero"]
+__all__ = ["aero_table_toml", "scenario_text", "write_scenario_aero"]
 
 _HEADER = re.compile(r"^\s*\[\[?\s*([A-Za-z0-9_.\"' -]+?)\s*\]\]?\s*(#.*)?$")
 
@@ -120,14 +120,14 @@ def _replace_aero(text, block):
     return "".join(lines[:start]) + block + ("\n" if tail else "") + "".join(tail)
 
 
-def write_scenario_aero(spec, table, scenario_path) -> Path:
-    """Replace the ``[aero]`` table of ``scenario_path`` by the body's; return the path.
+def scenario_text(spec, table, scenario_path) -> str:
+    """The text of ``scenario_path`` with its ``[aero]`` table replaced by the body's.
 
     Raises
     ------
     ScenarioError
         If the scenario file cannot be read, is not valid TOML, or would not be a valid
-        scenario with the new table (nothing is written then).
+        scenario with the new table.
     ValueError
         If the table cannot make an engine table (fewer than 2 angles, no normal force).
     """
@@ -143,6 +143,17 @@ def write_scenario_aero(spec, table, scenario_path) -> Path:
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"{path.name}: the [aero] table could not be replaced cleanly: "
                             f"{exc}") from None
+    return text
+
+
+def write_scenario_aero(spec, table, scenario_path, text=None) -> Path:
+    """Replace the ``[aero]`` table of ``scenario_path`` by the body's (atomically).
+
+    ``text`` is :func:`scenario_text`'s result when already made; errors as there.
+    """
+    path = Path(scenario_path)
+    if text is None:
+        text = scenario_text(spec, table, path)
     handle, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(handle, "w", encoding="utf-8", newline="") as stream:
