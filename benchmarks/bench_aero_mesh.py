@@ -1,4 +1,4 @@
-"""Timing of the aero command on a mesh: a 50 000-face STL, 181 angles in air, two workers.
+"""Timing of the aero command on a mesh: a 50 000-face STL, 181 angles in air, on two cores.
 
 Plain script (no asserts on time)::
 
@@ -11,11 +11,14 @@ mesh is the note's model 1 with nozzle and flared-skirt antenna revolved finely 
 50 688 faces) and written as an STL, so it has the concave afterbody that needs ray
 casting, and the body file treats it as any user's mesh.
 
+The sweep is timed on ``--workers`` local processes (default 2) and in one process (wall
+and CPU time); the faster wall time is held against the goal. On a loaded machine the
+workers' start-up (imports, the mesh sent to each) can cost more than they save.
+
 For comparison the script times the panel sweep of the note's three model 1
 configurations on the mesh of Figs. 5-8 (``PANEL_MESH``, 181 angles, one process) and
-reports both as time per face and angle, and their ratio (the STL's on its workers, wall
-time, over the note's in one process): near 1 / workers means the mesh costs what the
-note's configurations cost per face, spread over the workers.
+reports both as time per face and angle, and their ratio (1: the STL costs per face what
+the note's configurations cost).
 """
 
 from __future__ import annotations
@@ -98,22 +101,22 @@ def main() -> int:
         table, _ = coefficient_table(spec, workers=args.workers)
         wall = time.perf_counter() - start
         # the same sweep in this process: CPU seconds, which the machine's load moves less
-        cpu_start = time.process_time()
+        cpu_start, one_start = time.process_time(), time.perf_counter()
         coefficient_table(load_body_file(path), workers=1)
-        cpu = time.process_time() - cpu_start
+        cpu, one_wall = time.process_time() - cpu_start, time.perf_counter() - one_start
     n_faces = len(spec.mesh.faces)
     note_s, note_faces = note_sweep()
-    per_stl = wall / (n_faces * len(ALPHA)) * 1e6
     per_note = note_s / (note_faces * len(ALPHA)) * 1e6
-    print(f"STL mesh: {n_faces} faces, {len(table)} angles, {args.workers} workers: "
-          f"{wall:.1f} s (goal <= {GOAL_S:.0f} s on 2 cores: "
-          f"{'met' if wall <= GOAL_S else 'NOT met'})")
-    print(f"the same sweep in one process: {cpu:.1f} CPU s, so about {cpu / 2:.1f} s on two "
-          "idle cores (plus worker start-up)")
+    best = min(wall, one_wall)
+    print(f"STL mesh: {n_faces} faces, {len(table)} angles: {args.workers} workers {wall:.1f} s, "
+          f"1 process {one_wall:.1f} s ({cpu:.1f} CPU s); goal <= {GOAL_S:.0f} s on 2 cores: "
+          f"{'met' if best <= GOAL_S else 'NOT met'} ({best:.1f} s)")
     print(f"note's model 1 configurations (PANEL_MESH {PANEL_MESH[0]} x {PANEL_MESH[1]}, "
           f"{note_faces} faces in all), 181 angles, 1 process: {note_s:.1f} s")
-    print(f"time per face and angle: STL {per_stl:.3f} us (wall, {args.workers} workers), "
-          f"note's {per_note:.3f} us (1 process); ratio STL / note = {per_stl / per_note:.2f}")
+    for label, seconds in ((f"{args.workers} workers", wall), ("1 process", one_wall)):
+        per_stl = seconds / (n_faces * len(ALPHA)) * 1e6
+        print(f"time per face and angle, STL on {label}: {per_stl:.3f} us (wall); note's "
+              f"{per_note:.3f} us (1 process); ratio STL / note = {per_stl / per_note:.2f}")
     print(f"load average during the run: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores "
           "(times scale with it; compare the ratio)")
     print(f"CA at 0 deg {table['CA'].iloc[0]:.6f}, CN at 90 deg {table['CN'].iloc[90]:.6f}")
