@@ -19,6 +19,7 @@ from trailblazer.motion.integrate import air_relative, initial_state_vector
 from trailblazer.motion.planet import NESC_ROUND_ROTATING, PLANETS, WGS84_J2
 from trailblazer.motion.scenario import ScenarioError, load_scenario, parse_scenario
 from trailblazer.motion.wind import ConstantWind, LinearShear
+from trailblazer.units import FT, SLUG_FT3
 
 ROOT = Path(__file__).resolve().parent.parent
 SHEAR = tomllib.loads((ROOT / "scenarios" / "nesc_case08.toml").read_text())
@@ -66,10 +67,11 @@ AIR = AmbientState(250.0, 3e4, 0.4, 317.0)
      ["missing"]),
     ("atmosphere", [], {"model": "exponential", "surface_density_slug_ft3": 0.002,
                         "scale_height_ft": 0.5},
-     "atmosphere.scale_height_ft", ["[1.0, 1000000000000.0]", "0.5"]),
+     "atmosphere.scale_height_ft", [f"[{1.0 / FT}, {1e12 / FT}]", "0.5"]),
     ("atmosphere", [], {"model": "exponential", "surface_density_slug_ft3": -0.002,
                         "scale_height_ft": 2e4},
-     "atmosphere.surface_density_slug_ft3", ["(0.0, 10.0]", "-0.002"]),
+     "atmosphere.surface_density_slug_ft3", [f"[{1e-30 / SLUG_FT3}, {1e4 / SLUG_FT3}]",
+                                             "-0.002"]),
     ("atmosphere", [], {"model": "exponential", "surface_density_slug_ft3": 0.002,
                         "scale_height_ft": 2e4, "top_ft": 1000.0},
      "initial.altitude_ft", ["[0, 1000] ft", "'exponential'", "30000.0"]),

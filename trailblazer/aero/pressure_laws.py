@@ -210,6 +210,11 @@ class LawSet:
 
     def __post_init__(self):
         check_choice("LawSet.detached", self.detached, DETACHED_RULES)
+        for name in ("mach", "gamma"):
+            value = getattr(self, name)
+            if isinstance(value, (str, bytes)) or np.ndim(value) != 0:
+                raise ValueError(f"LawSet.{name} must be a single number (one free stream "
+                                 f"per LawSet), got {value!r:.80}")
         check_greater("mach", self.mach, 1.0)
         check_greater("gamma", self.gamma, 1.0)
         for kind in KINDS:
@@ -268,6 +273,29 @@ def _base_cp(laws: LawSet) -> float:
     return (ratio - 1.0) / (0.5 * laws.gamma * laws.mach**2)
 
 
+#: Round-off allowed beyond |sin(delta)| = 1 (a dot product of unit vectors), then clipped.
+SIN_TOLERANCE = 1e-9
+
+
+def _sines(sin_delta, lower, upper):
+    """``sin_delta`` as floats clipped to [lower, upper]; ValueError beyond [-1, 1].
+
+    Values a round-off beyond +-1 (:data:`SIN_TOLERANCE`) are clipped; a larger one is no
+    sine, and clipping it would hide an error. NaN passes through.
+    """
+    s = np.asarray(sin_delta, dtype=float)
+    beyond = np.abs(s) > 1.0 + SIN_TOLERANCE
+    if np.any(beyond):
+        raise ValueError(f"sin_delta must be in [-1, 1], got {s[beyond].ravel()[0]}")
+    return np.clip(s, lower, upper)
+
+
+def _check_laws(laws) -> None:
+    if not isinstance(laws, LawSet):
+        raise ValueError(f"laws must be a LawSet (e.g. LawSet.note(mach, gamma)), got "
+                         f"{type(laws).__name__} {laws!r:.60}")
+
+
 def windward_cp(law: str, sin_delta, laws: LawSet):
     """Cp of a windward law at ``sin(delta) >= 0`` (array), for the free stream of ``laws``.
 
@@ -275,7 +303,8 @@ def windward_cp(law: str, sin_delta, laws: LawSet):
     expression, so the note's default is reproduced to the last bit).
     """
     check_choice("windward law", law, WINDWARD_LAWS)
-    s = np.clip(np.asarray(sin_delta, dtype=float), 0.0, 1.0)
+    _check_laws(laws)
+    s = _sines(sin_delta, 0.0, 1.0)
     if law == "impact":
         return 2.0 * s * s
     k = laws.cp_max
@@ -298,7 +327,8 @@ def windward_cp(law: str, sin_delta, laws: LawSet):
 def leeward_cp(law: str, sin_delta, laws: LawSet):
     """Cp of a leeward law at ``sin(delta) <= 0`` (array), for the free stream of ``laws``."""
     check_choice("leeward law", law, LEEWARD_LAWS)
-    s = np.clip(np.asarray(sin_delta, dtype=float), -1.0, 0.0)
+    _check_laws(laws)
+    s = _sines(sin_delta, -1.0, 0.0)
     if law == "zero":
         return np.zeros_like(s)
     if law == "vacuum":
@@ -348,7 +378,9 @@ def surface_cp(sin_delta, kinds, wetted, laws: LawSet):
     numpy.ndarray
         Cp, same shape as ``sin_delta``.
     """
+    _check_laws(laws)
     s = np.asarray(sin_delta, dtype=float)
+    _sines(s, -1.0, 1.0)
     kinds = np.asarray(kinds).astype(str)
     wet = np.asarray(wetted, dtype=bool)
     if wet.shape != s.shape:

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from trailblazer.atmosphere import layered
-from trailblazer.validate import check_range
+from trailblazer.validate import check_finite, check_greater, check_range
 
 __all__ = [
     "AmbientState",
@@ -33,6 +33,7 @@ __all__ = [
     "ARDC1959",
     "Vacuum",
     "Exponential",
+    "EXPONENTIAL_RANGES",
     "ambient",
     "ambient_density_and_sound",
     "is_plain_tabulated",
@@ -62,7 +63,7 @@ class TabulatedAtmosphere:
 
     def __init__(self, name, altitude_m, temperature_K, pressure_Pa, density_kg_m3,
                  speed_of_sound_m_s):
-        h = np.asarray(altitude_m, dtype=float)
+        h = _column("altitude_m", altitude_m)
         if h.ndim != 1 or h.size < 2 or np.any(np.diff(h) <= 0):
             raise ValueError("altitude_m must be a 1-D increasing grid with >= 2 points")
         step = np.diff(h)
@@ -71,8 +72,11 @@ class TabulatedAtmosphere:
         cols = {"temperature_K": temperature_K, "pressure_Pa": pressure_Pa,
                 "density_kg_m3": density_kg_m3, "speed_of_sound_m_s": speed_of_sound_m_s}
         for key, col in cols.items():
-            col = np.asarray(col, dtype=float)
-            if col.shape != h.shape or not np.all(np.isfinite(col)) or np.any(col <= 0):
+            col = _column(key, col)
+            if col.shape != h.shape:
+                raise ValueError(f"{key} must have one value per grid altitude, shape "
+                                 f"{h.shape}, got shape {col.shape}")
+            if not np.all(np.isfinite(col)) or np.any(col <= 0):
                 raise ValueError(f"{key} must be finite and > 0 on every grid altitude")
         self.name = name
         self.altitude_range_m = (float(h[0]), float(h[-1]))
@@ -119,6 +123,20 @@ class TabulatedAtmosphere:
         return math.exp(lnr[i] + w * (lnr[i + 1] - lnr[i])), a[i] + w * (a[i + 1] - a[i])
 
 
+def _column(name, values):
+    """``values`` as a float array; ValueError naming ``name`` when they are not numbers."""
+    try:
+        return np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be numbers, got {values!r:.80}") from None
+
+
+def _grid(step_m, bottom_m, top_m):
+    """Uniform altitude grid from ``bottom_m`` to ``top_m`` at about ``step_m``, m."""
+    check_range("step_m", step_m, 1e-3, top_m - bottom_m, unit="m")
+    return np.linspace(bottom_m, top_m, int(round((top_m - bottom_m) / step_m)) + 1)
+
+
 class US1976(TabulatedAtmosphere):
     """U.S. Standard Atmosphere 1976 (geometric altitude), tabulated from ``ambiance``.
 
@@ -134,9 +152,10 @@ class US1976(TabulatedAtmosphere):
     def __init__(self, step_m: float = 10.0, top_m: float = 81000.0):
         from ambiance import Atmosphere
 
+        top_m = check_finite("top_m", top_m)
         if not (0 < top_m <= 81020.0):
             raise ValueError(f"top_m must be in (0, 81020] m, got {top_m}")
-        h = np.linspace(-1000.0, top_m, int(round((top_m + 1000.0) / step_m)) + 1)
+        h = _grid(step_m, -1000.0, top_m)
         atm = Atmosphere(h)
         super().__init__("us1976", h, atm.temperature, atm.pressure, atm.density,
                          atm.speed_of_sound)
@@ -154,8 +173,9 @@ class ARDC1959(TabulatedAtmosphere):
     """
 
     def __init__(self, step_m: float = 10.0, top_m: float = 90000.0):
-        top_m = min(float(top_m), float(layered.altitude_range_m()[1]))
-        h = np.linspace(0.0, top_m, int(round(top_m / step_m)) + 1)
+        highest = float(layered.altitude_range_m()[1])
+        top_m = min(check_greater("top_m", top_m, 0.0), highest)
+        h = _grid(step_m, 0.0, top_m)
         state = layered.ardc1959(h)
         super().__init__("ardc1959", h, *_columns(state))
 
@@ -174,6 +194,12 @@ def _columns(state):
         else:
             raise ValueError(f"atmosphere result lacks {candidates[0]!r}")
     return out
+
+
+#: Allowed ranges of the :class:`Exponential` parameters (SI); scenario files use them,
+#: converted to their units.
+EXPONENTIAL_RANGES = {"surface_density_kg_m3": (1e-30, 1e4), "scale_height_m": (1.0, 1e12),
+                      "temperature_K": (1e-6, 1e4), "top_m": (1e-6, 1e7)}
 
 
 class Exponential:
@@ -202,10 +228,12 @@ class Exponential:
     def __init__(self, surface_density_kg_m3: float = 1.225, scale_height_m: float = 7200.0,
                  temperature_K: float = 288.15, top_m: float = 1.0e6,
                  gas_constant_J_kg_K: float = 287.05287, gamma: float = 1.4):
-        check_range("surface_density_kg_m3", surface_density_kg_m3, 1e-30, 1e4)
-        check_range("scale_height_m", scale_height_m, 1.0, 1e12, unit="m")
-        check_range("temperature_K", temperature_K, 1e-6, 1e4, unit="K")
-        check_range("top_m", top_m, 1e-6, 1e7, unit="m")
+        r = EXPONENTIAL_RANGES
+        check_range("surface_density_kg_m3", surface_density_kg_m3,
+                    *r["surface_density_kg_m3"], unit="kg/m^3")
+        check_range("scale_height_m", scale_height_m, *r["scale_height_m"], unit="m")
+        check_range("temperature_K", temperature_K, *r["temperature_K"], unit="K")
+        check_range("top_m", top_m, *r["top_m"], unit="m")
         check_range("gas_constant_J_kg_K", gas_constant_J_kg_K, 1.0, 1e5)
         check_range("gamma", gamma, 1.0 + 1e-9, 3.0)
         self.surface_density_kg_m3 = float(surface_density_kg_m3)
@@ -216,8 +244,19 @@ class Exponential:
         self._a = math.sqrt(float(gamma) * self._rt)
 
     def density(self, altitude_m):
-        """rho0 exp(-h / H), kg/m^3 (any altitude, vectorised)."""
-        return self.surface_density_kg_m3 * np.exp(-np.asarray(altitude_m) / self.scale_height_m)
+        """rho0 exp(-h / H), kg/m^3 (vectorised).
+
+        Raises ValueError when an altitude is outside ``altitude_range_m`` or not finite,
+        as the call does (below the ground the formula grows without bound).
+        """
+        h = np.asarray(altitude_m, dtype=float)
+        lo, hi = self.altitude_range_m
+        bad = ~((h >= lo) & (h <= hi))
+        if np.any(bad):
+            worst = h[bad].flat[0] if h.ndim else float(h)
+            raise ValueError(f"altitude_m must be in [{lo:.0f}, {hi:.0f}] m for atmosphere "
+                             f"{self.name!r}, got {worst} m")
+        return self.surface_density_kg_m3 * np.exp(-h / self.scale_height_m)
 
     def __call__(self, altitude_m) -> AmbientState:
         """State at ``altitude_m`` (m); raises ValueError outside ``altitude_range_m``."""

@@ -45,7 +45,27 @@ __all__ = [
 
 
 def _flow(mach, gamma):
+    """The free stream as two floats; one ``(mach, gamma)`` per call (tables are per flow)."""
+    for name, value in (("mach", mach), ("gamma", gamma)):
+        if np.ndim(value) != 0:
+            raise ValueError(f"{name} must be a single number (one free stream per call), "
+                             f"got an array of shape {np.shape(value)}")
     return float(check_greater("mach", mach, 1.0)), float(check_greater("gamma", gamma, 1.0))
+
+
+def _checked_cone_table(mach, gamma):
+    """:func:`_cone_table`, or a ValueError naming the flow it cannot be built for."""
+    try:
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            table = _cone_table(mach, gamma)
+    except (ValueError, ArithmeticError) as exc:
+        raise ValueError(f"no tangent-cone (Taylor-Maccoll) table for mach = {mach}, gamma = "
+                         f"{gamma}: {exc}") from None
+    theta, cp, top = table
+    if not (np.all(np.isfinite(theta)) and np.all(np.isfinite(cp)) and np.isfinite(top)):
+        raise ValueError(f"no tangent-cone (Taylor-Maccoll) table for mach = {mach}, gamma = "
+                         f"{gamma}: the conical-flow integration overflows")
+    return table
 
 
 def _dynamic_over_static(mach, gamma):
@@ -218,7 +238,7 @@ def max_cone_angle(mach, gamma=1.4):
     07c saves it for the note's air test (``flow.max_cone_angle_deg``).
     """
     mach, gamma = _flow(mach, gamma)
-    return _cone_table(mach, gamma)[2]
+    return _checked_cone_table(mach, gamma)[2]
 
 
 def tangent_cone_cp(delta_rad, mach, gamma=1.4):
@@ -237,7 +257,7 @@ def tangent_cone_cp(delta_rad, mach, gamma=1.4):
         Free-stream Mach number (> 1) and ratio of specific heats (> 1).
     """
     mach, gamma = _flow(mach, gamma)
-    theta, cp, top = _cone_table(mach, gamma)
+    theta, cp, top = _checked_cone_table(mach, gamma)
     delta = np.asarray(check_range("delta_rad", delta_rad, 0.0, top), dtype=float)
     out = np.interp(delta, theta, cp)
     return float(out) if out.ndim == 0 else out

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from trailblazer.units import FT
-from trailblazer.validate import check_greater, check_range
+from trailblazer.validate import check_finite, check_greater, check_range
 
 __all__ = [
     "Planet",
@@ -146,8 +146,23 @@ def gravity_acceleration(planet: Planet, r):
     r : array_like, shape (3,)
         Position from the planet's centre, m.
     """
-    x, y, z = r
+    r = _position("r", r)
+    if r.shape != (3,):
+        raise ValueError(f"r must be one position (x, y, z) in m, shape (3,), got shape "
+                         f"{r.shape}")
+    if not np.any(r):
+        raise ValueError("r must not be the planet's centre (gravity is singular there), "
+                         "got [0, 0, 0] m")
+    x, y, z = (float(v) for v in r)
     return np.array(gravity_components(planet, x, y, z))
+
+
+def _position(name, r):
+    """``r`` as a float array; ValueError naming ``name`` when it holds no numbers."""
+    try:
+        return np.asarray(r, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be numbers (m), got {r!r:.80}") from None
 
 
 def gravity_components(planet: Planet, x, y, z):
@@ -197,7 +212,10 @@ def geodetic_from_ecef(planet: Planet, r):
     heights from -1e5 to 1e7 m); geocentric for a sphere. Vectorised over ``r`` of shape
     (..., 3).
     """
-    r = np.asarray(r, dtype=float)
+    r = _position("r", r)
+    if r.ndim == 0 or r.shape[-1] != 3:
+        raise ValueError(f"r must hold positions (x, y, z) in m, shape (..., 3), got shape "
+                         f"{r.shape}")
     x, y, z = r[..., 0], r[..., 1], r[..., 2]
     lon = np.arctan2(y, x)
     p = np.hypot(x, y)
@@ -206,6 +224,15 @@ def geodetic_from_ecef(planet: Planet, r):
         return np.arctan2(z, p), lon, _sphere_height(p, z, a)
     b = planet.polar_radius_m
     e2 = planet.eccentricity_squared
+    # inside the evolute of the meridian ellipse (|r| < a e^2, 43 km for WGS 84) the nearest
+    # surface point is not unique and the closed form's height is wrong: refuse it
+    inner = p * p + z * z < (a * e2) ** 2
+    if np.any(inner):
+        bad = float(np.sqrt(p * p + z * z)[inner].ravel()[0]) if r.ndim > 1 else \
+            float(np.sqrt(p * p + z * z))
+        raise ValueError(f"r must be at least a e^2 = {a * e2:.6g} m from the centre of "
+                         f"{planet.name!r} (geodetic coordinates are not unique nearer), "
+                         f"got |r| = {bad:.6g} m")
     ep2 = (a * a - b * b) / (b * b)
     f54 = 54.0 * b * b * z * z
     g = p * p + (1.0 - e2) * z * z - e2 * (a * a - b * b)
@@ -230,6 +257,10 @@ def geodetic_from_ecef(planet: Planet, r):
 
 def ecef_from_geodetic(planet: Planet, latitude_rad, longitude_rad, height_m):
     """ECEF position (m) of a geodetic latitude, longitude (rad) and ellipsoidal height (m)."""
+    check_range("latitude_rad", latitude_rad, -0.5 * np.pi * (1.0 + 1e-12),
+                0.5 * np.pi * (1.0 + 1e-12), unit="rad")
+    check_finite("longitude_rad", longitude_rad)
+    check_finite("height_m", height_m)
     a = planet.equatorial_radius_m
     e2 = planet.eccentricity_squared
     sl, cl = np.sin(latitude_rad), np.cos(latitude_rad)

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import math
 import os
+import stat
 import sys
 import tempfile
 import tomllib
@@ -64,6 +65,8 @@ from trailblazer.units import FT, SLUG, SLUG_FT2, STANDARD_GRAVITY_FT_S2
 
 __all__ = [
     "ScenarioError",
+    "printable",
+    "MAX_SCENARIO_BYTES",
     "OutputError",
     "check_output_path",
     "write_time_history",
@@ -300,7 +303,9 @@ def parse_scenario(data: dict, source: str = "<scenario>") -> Simulation:
     duration = run.number("duration_s", 0, 1e6, required=True, strict_lower=True)
     step = run.number("output_step_s", 0, 1e4, default=0.1, strict_lower=True)
     floor_ft = run.number("altitude_floor_ft", 0, 3.0e7)
-    rows = output_rows(duration, step)
+    # a subnormal step gives an infinite ratio: no row count to take the floor of
+    ratio = duration / step
+    rows = output_rows(duration, step) if ratio <= MAX_OUTPUT_ROWS else math.inf
     if rows > MAX_OUTPUT_ROWS:
         run.fail("output_step_s", f"duration_s / output_step_s = {duration:g} / {step:g} "
                                   f"gives {rows} output rows, above the budget of "
@@ -360,6 +365,43 @@ def parse_scenario(data: dict, source: str = "<scenario>") -> Simulation:
 
 
 _BOM = b"\xef\xbb\xbf"
+#: Largest scenario file read, bytes (a scenario is a few kB; 64 MiB allows long comments).
+MAX_SCENARIO_BYTES = 64 * 2**20
+
+
+def _read_capped(path: Path) -> bytes:
+    """The bytes of the regular file ``path``, refusing devices, FIFOs and huge files.
+
+    ``/dev/zero`` would be read forever and a FIFO nobody writes to blocks in ``open``, so
+    the file's type is checked (``stat`` follows links and does not block) before opening
+    it, without blocking, and at most :data:`MAX_SCENARIO_BYTES` + 1 bytes are read.
+    """
+    mode = path.stat().st_mode
+    if stat.S_ISDIR(mode):
+        raise IsADirectoryError(str(path))
+    if not stat.S_ISREG(mode):
+        kind = ("a FIFO" if stat.S_ISFIFO(mode) else "a socket" if stat.S_ISSOCK(mode)
+                else "a device")
+        raise ScenarioError(f"{path}: is {kind}, not a regular file; a scenario is a TOML "
+                            "text file")
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    with os.fdopen(fd, "rb") as handle:
+        raw = handle.read(MAX_SCENARIO_BYTES + 1)
+    if len(raw) > MAX_SCENARIO_BYTES:
+        raise ScenarioError(f"{path}: larger than {MAX_SCENARIO_BYTES} bytes "
+                            f"({MAX_SCENARIO_BYTES // 2**20} MiB), the largest scenario file "
+                            "read")
+    return raw
+
+
+def printable(text: str) -> str:
+    """``text`` with control and other unprintable characters escaped (``\\n``, ``\\x1b``).
+
+    A scenario's name is echoed to the terminal; a newline or an ANSI escape in it must not
+    forge a line (``error: ...``) or change the terminal.
+    """
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
+                   for c in text)
 
 
 def load_scenario(path) -> Simulation:
@@ -373,7 +415,7 @@ def load_scenario(path) -> Simulation:
     """
     path = Path(path)
     try:
-        raw = path.read_bytes()
+        raw = _read_capped(path)
     except FileNotFoundError:
         raise ScenarioError(f"{path}: file not found") from None
     except IsADirectoryError:
@@ -393,6 +435,10 @@ def load_scenario(path) -> Simulation:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+    except RecursionError:
+        raise ScenarioError(f"{path}: arrays or tables nested too deeply to read (more "
+                            f"levels than Python's recursion limit, "
+                            f"{sys.getrecursionlimit()}); a scenario needs three") from None
     return parse_scenario(data, source=path.name)
 
 
@@ -536,8 +582,10 @@ def simulate_command(scenario_path, output_path, progress=True) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
 
+    shown = printable(sim.name)
+
     def report(time_s, altitude_m):
-        print(f"{sim.name}: t = {time_s:8.2f} s, altitude = {altitude_m / FT:11.1f} ft",
+        print(f"{shown}: t = {time_s:8.2f} s, altitude = {altitude_m / FT:11.1f} ft",
               file=sys.stderr)
 
     interval = min(max(sim.duration_s / 20.0, 1e-3), 1.0)
@@ -546,17 +594,17 @@ def simulate_command(scenario_path, output_path, progress=True) -> int:
         result, table = run_scenario(sim, progress=report if progress else None,
                                      progress_interval_s=interval)
     except KeyboardInterrupt:
-        print(f"error: {sim.name}: interrupted; nothing written to {output_path}",
+        print(f"error: {shown}: interrupted; nothing written to {output_path}",
               file=sys.stderr)
         return 130
     except SimulationError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+        print(f"error: {printable(str(exc))}", file=sys.stderr)
         if exc.result is None or exc.result.time_s.size == 0:
             return 3
         code, result, partial = 3, exc.result, True
         table = time_history(result)
     except ValueError as exc:
-        print(f"error: {sim.name}: {exc}", file=sys.stderr)
+        print(f"error: {shown}: {printable(str(exc))}", file=sys.stderr)
         return 3
     try:
         write_time_history(table, output_path)
@@ -564,7 +612,7 @@ def simulate_command(scenario_path, output_path, progress=True) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 4
     what = "stopped by the guard" if partial else "ended"
-    print(f"{sim.name}: {what} ({result.status}) at t = {result.time_s[-1]:.6g} s, altitude "
+    print(f"{shown}: {what} ({result.status}) at t = {result.time_s[-1]:.6g} s, altitude "
           f"{table['altitudeMsl_ft'].iloc[-1]:.1f} ft; {len(table)} rows -> {output_path}",
           file=sys.stderr)
     return code

@@ -28,7 +28,7 @@ files.
 
 from __future__ import annotations
 
-from trailblazer.atmosphere.tabulated import Exponential, atmosphere_by_name
+from trailblazer.atmosphere.tabulated import EXPONENTIAL_RANGES, Exponential, atmosphere_by_name
 from trailblazer.motion.aero import Drag, RateDamping
 from trailblazer.motion.planet import PLANETS, Planet
 from trailblazer.motion.wind import MAX_WIND_M_S, ConstantWind, LinearShear
@@ -74,15 +74,29 @@ def atmosphere_from_table(reader):
     if model != "exponential":
         reader.finish()
         return atmosphere_by_name(model)
-    density = reader.number("surface_density_slug_ft3", 0.0, 10.0, required=True,
-                            strict_lower=True)
-    scale = reader.number("scale_height_ft", 1.0, 1e12, required=True)
-    temperature = reader.number("temperature_dgR", 0.0, 1e4, default=518.67,
-                                strict_lower=True)
-    top = reader.number("top_ft", 0.0, 3e7, default=1e6, strict_lower=True)
+    # the key ranges are the engine's (Exponential), in the file's units
+    density = reader.number("surface_density_slug_ft3", *_in_file_units(
+        EXPONENTIAL_RANGES["surface_density_kg_m3"], SLUG_FT3), required=True)
+    scale = reader.number("scale_height_ft", *_in_file_units(
+        EXPONENTIAL_RANGES["scale_height_m"], FT), required=True)
+    temperature = reader.number("temperature_dgR", *_in_file_units(
+        EXPONENTIAL_RANGES["temperature_K"], RANKINE), default=518.67)
+    top = reader.number("top_ft", *_in_file_units(EXPONENTIAL_RANGES["top_m"], FT),
+                        default=1e6)
     reader.finish()
-    return Exponential(surface_density_kg_m3=density * SLUG_FT3, scale_height_m=scale * FT,
-                       temperature_K=temperature * RANKINE, top_m=top * FT)
+    values = {"surface_density_kg_m3": density * SLUG_FT3, "scale_height_m": scale * FT,
+              "temperature_K": temperature * RANKINE, "top_m": top * FT}
+    for engine_name, value in values.items():
+        low, high = EXPONENTIAL_RANGES[engine_name]
+        # a value at the end of the key's range may convert a rounding outside the engine's
+        values[engine_name] = min(max(value, low), high)
+    return Exponential(**values)
+
+
+def _in_file_units(engine_range, factor):
+    """``(lower, upper)`` of an engine range (SI) in the file's unit (SI / ``factor``)."""
+    low, high = engine_range
+    return low / factor, high / factor
 
 
 def _wind_vector(reader, key):

@@ -30,7 +30,14 @@ MAX_WIND_M_S = 1000.0
 
 
 def _vector(name, value):
-    value = tuple(float(v) for v in value)
+    if isinstance(value, (str, bytes)) or np.ndim(value) != 1:
+        raise ValueError(f"{name} must be 3 numbers (north, east, down) in m/s, got "
+                         f"{value!r:.80}")
+    try:
+        value = tuple(float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be 3 numbers (north, east, down) in m/s, got "
+                         f"{value!r:.80}") from None
     if len(value) != 3:
         raise ValueError(f"{name} must have 3 components (north, east, down), got {len(value)}")
     check_range(name, value, -MAX_WIND_M_S, MAX_WIND_M_S, unit="m/s")

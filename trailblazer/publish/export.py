@@ -22,6 +22,9 @@ from pathlib import Path
 import numpy as np
 
 __all__ = [
+    "FORMULA_STARTS",
+    "formula_safe",
+    "formula_safe_text",
     "build_dir",
     "repo_root",
     "git_commit",
@@ -165,7 +168,7 @@ def save_figure(fig, figure_id: str, data, *, notebook: str, caption: str,
     with matplotlib.rc_context({"svg.hashsalt": SVG_HASH_SALT}):
         fig.savefig(png, dpi=PNG_DPI, bbox_inches="tight", metadata={"Software": None})
         fig.savefig(files[1], bbox_inches="tight", metadata={"Date": None, "Creator": None})
-    data.to_csv(files[2], index=False, float_format="%.10g")
+    formula_safe(data).to_csv(files[2], index=False, float_format="%.10g")
     if columns is not None:
         files[3].write_text(json.dumps(dict(columns), indent=2, sort_keys=True) + "\n")
     if show:
@@ -180,6 +183,42 @@ def save_figure(fig, figure_id: str, data, *, notebook: str, caption: str,
                       width=round(width_px * fig.get_dpi() / PNG_DPI)))
         plt.close(fig)
         display(Markdown(figure_caption(figure_id, caption, notebook)))
+
+
+#: First characters that make a spreadsheet read a text cell as a formula (OWASP, "CSV
+#: Injection"): = + - @, and tab and carriage return.
+FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
+
+
+def formula_safe_text(value):
+    """``value`` with a single quote in front when it is text a spreadsheet would run.
+
+    A text cell that starts with one of :data:`FORMULA_STARTS` and is not a number (``-0.5``
+    stays as it is) gets a leading ``'``, which spreadsheets show as text. Anything that is
+    not a string is returned unchanged.
+    """
+    if not isinstance(value, str) or not value.startswith(FORMULA_STARTS):
+        return value
+    try:
+        float(value)
+    except ValueError:
+        return "'" + value
+    return value
+
+
+def formula_safe(frame):
+    """A copy of the DataFrame ``frame`` with :func:`formula_safe_text` on its text cells.
+
+    Numeric columns are untouched (a negative number stays a number); so is ``frame`` itself.
+    """
+    text = [c for c in frame.columns if frame[c].dtype == object
+            or str(frame[c].dtype) in ("string", "str")]
+    if not text:
+        return frame
+    out = frame.copy()
+    for column in text:
+        out[column] = out[column].map(formula_safe_text)
+    return out
 
 
 def _plain(value):

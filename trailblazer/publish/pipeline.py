@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import trailblazer
-from trailblazer.publish import stamps
+from trailblazer.publish import lifetime, stamps
 from trailblazer.publish.export import git_commit, repo_root
 from trailblazer.publish.parameters import ParameterError, parse_value, resolve_parameters
 
@@ -239,7 +239,9 @@ class _Runner:
             job.process = subprocess.Popen(
                 [sys.executable, "-m", "trailblazer.publish.worker", str(paths["spec"])],
                 stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT, env=env,
-                cwd=str(cwd), start_new_session=True)
+                cwd=str(cwd), start_new_session=True,
+                # a build killed outright: the worker unwinds and ends its kernel
+                preexec_fn=lifetime.parent_death_preexec(signal.SIGTERM))
         job.started = time.perf_counter()
         job.work = paths
         self.running.append(job)
@@ -554,7 +556,8 @@ def build_book(book_dir: Path, build_dir: Path, *, force: bool = False) -> Path:
     try:
         with _signals_raise(), log_path.open("w") as log:
             process = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=log,
-                                       stderr=subprocess.STDOUT, start_new_session=True)
+                                       stderr=subprocess.STDOUT, start_new_session=True,
+                                       preexec_fn=lifetime.parent_death_preexec())
             try:
                 while process.poll() is None:
                     time.sleep(0.1)

@@ -14,9 +14,10 @@ import json
 import os
 import signal
 import sys
-import threading
 import time
 from pathlib import Path
+
+from trailblazer.publish import lifetime
 
 __all__ = ["run", "failure_message", "ipc_kernel_manager_class", "main"]
 
@@ -72,29 +73,6 @@ def ipc_kernel_manager_class(socket_dir: str):
     return IPCKernelManager
 
 
-def _end_children_and_exit() -> None:
-    try:
-        import psutil
-
-        children = psutil.Process().children(recursive=True)
-        for child in children:
-            child.kill()
-        psutil.wait_procs(children, timeout=3)
-    finally:
-        os._exit(3)
-
-
-def _watch_parent(parent_pid: int) -> None:
-    """End this worker and its kernel when the build process that started it is gone."""
-    def watch():
-        while True:
-            if os.getppid() != parent_pid:
-                _end_children_and_exit()
-            time.sleep(0.5)
-
-    threading.Thread(target=watch, daemon=True, name="parent-watch").start()
-
-
 def run(spec: dict) -> dict:
     """Execute the notebook of ``spec``; return ``{"error": str or None, "seconds": float}``."""
     import tempfile
@@ -127,7 +105,8 @@ def main(argv: list[str] | None = None) -> int:
     spec = json.loads(Path(argv[0]).read_text())
     # SIGTERM from the build: unwind, so that the kernel's sockets and files are removed
     signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
-    _watch_parent(int(spec["parent_pid"]))
+    # the build gone (even by SIGKILL): end the kernel and its children, then this worker
+    lifetime.watch_parent(int(spec["parent_pid"]))
     result = run(spec)
     Path(spec["result"]).write_text(json.dumps(result))
     return 0

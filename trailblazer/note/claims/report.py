@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 
 from trailblazer.note.claims.register import GROUPS
-from trailblazer.publish.export import record_outputs
+from trailblazer.publish.export import formula_safe_text, record_outputs
 
 __all__ = [
     "SCORECARD_COLUMNS",
@@ -112,7 +112,8 @@ def write_scorecard_csv(card: dict, path: Path | str) -> Path:
                           else f"{row['difference']:.10g}",
                           readings=row["readings_display"],
                           sensitivity=row["sensitivity"].get("text", ""))
-            writer.writerow(values[c] for c in SCORECARD_COLUMNS)
+            # a cell a spreadsheet would run as a formula gets a leading quote
+            writer.writerow(formula_safe_text(values[c]) for c in SCORECARD_COLUMNS)
     path.with_suffix(".columns.json").write_text(
         json.dumps(SCORECARD_COLUMNS, indent=2, sort_keys=True) + "\n", encoding="utf-8")
     return path

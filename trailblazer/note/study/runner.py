@@ -41,6 +41,7 @@ from trailblazer.note.study import afterbody, trajectories
 from trailblazer.note.study.batch import DEFAULT_STEP_S, SLOW_BELOW_FT, SLOW_STEP_S, run_batch
 from trailblazer.note.study.outputs import run_outputs
 from trailblazer.note.study.register import reading_value
+from trailblazer.publish import lifetime
 from trailblazer.validate import check_greater
 
 __all__ = ["SCHEDULER_ENV", "MAX_BATCH", "STUDY_VERSION", "StudySettings", "evaluate_points",
@@ -164,9 +165,11 @@ def _execute(tasks, sizes, workers, scheduler, progress, description):
                smoothing=0.1)
     try:
         if scheduler:
-            from dask.distributed import Client, as_completed
+            from dask.distributed import as_completed
 
-            with Client(scheduler) as client:
+            from trailblazer.note.study.scheduler import connect
+
+            with connect(scheduler) as client:   # short timeout; checks the peer and workers
                 futures = {client.submit(_run_task, t, pure=False): i
                            for i, t in enumerate(tasks)}
                 for future in as_completed(futures):
@@ -176,7 +179,9 @@ def _execute(tasks, sizes, workers, scheduler, progress, description):
         else:
             from joblib import Parallel, delayed
 
-            parallel = Parallel(n_jobs=workers, return_as="generator_unordered")
+            # each loky worker ends with the study, even when the study is killed (-9)
+            parallel = Parallel(n_jobs=workers, return_as="generator_unordered",
+                                initializer=lifetime.end_with_parent)
             for i, result in parallel(delayed(_indexed)(i, t) for i, t in enumerate(tasks)):
                 bar.update(sizes[i])
                 yield i, result
@@ -185,6 +190,7 @@ def _execute(tasks, sizes, workers, scheduler, progress, description):
 
 
 def _indexed(i, task):
+    lifetime.end_with_parent()   # a joblib worker ends with the study, even on kill -9
     return i, _run_task(task)
 
 
