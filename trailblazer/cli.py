@@ -28,6 +28,10 @@ def _build(args) -> int:
     except BuildError as exc:
         print(f"build failed: {exc}", file=sys.stderr)
         return 1
+    except OSError as exc:   # a read-only checkout, a full disk, a file in a folder's place
+        where = f": {exc.filename}" if exc.filename else ""
+        print(f"build failed: {_os_error(exc)}{where}", file=sys.stderr)
+        return 1
     if index is not None:
         print(f"HTML book: {index}")
     return 0
@@ -95,7 +99,12 @@ def claims_command(build_dir: Path | None = None, register: Path | None = None) 
         return 1
     card = scorecard(build / "results", register_path)
     print(format_table(card))
-    write_scorecard(card, build)
+    try:
+        write_scorecard(card, build)
+    except OSError as exc:   # a directory or an immutable file in its place, a full disk
+        print(f"claims: cannot write the scorecard {build / 'results' / 'scorecard.json'}: "
+              f"{_os_error(exc)}", file=sys.stderr)
+        return 1
     problems = []
     problems += [f"regression: {i} (expected {_expected(card, i)}, got {_verdict(card, i)})"
                  for i in card["regressions"]]
@@ -109,6 +118,14 @@ def claims_command(build_dir: Path | None = None, register: Path | None = None) 
     for problem in problems:
         print(problem, file=sys.stderr)
     return 1 if problems else 0
+
+
+def _os_error(exc: OSError) -> str:
+    """``ENOSPC No space left on device`` and the like: the errno's name and its text."""
+    import errno
+
+    name = errno.errorcode.get(exc.errno, "") if exc.errno else ""
+    return f"{name} {exc.strerror}".strip() if exc.strerror else str(exc)
 
 
 def _expected(card: dict, claim_id: str) -> str:

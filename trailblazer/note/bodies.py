@@ -15,10 +15,11 @@ Full-scale lengths are in ft, model-scale lengths in inches.
 from __future__ import annotations
 
 import functools
+from contextlib import contextmanager
 
 from trailblazer.geometry.mesh import TriMesh, revolve
 from trailblazer.geometry.shapes import Configuration, FlaredSkirt, Nozzle, SphereCone
-from trailblazer.note.data import load_values
+from trailblazer.note.data import DataFileError, load_value_rows, load_values
 from trailblazer.validate import check_choice, check_greater
 
 __all__ = [
@@ -36,6 +37,8 @@ __all__ = [
     "moment_center_x",
     "moment_center_body_diameters",
     "implied_full_scale_diameter_in",
+    "AFTERBODY_KEYS",
+    "afterbody_rows",
 ]
 
 MODELS = ("model1", "model2")
@@ -55,12 +58,45 @@ def _table1() -> dict:
     return load_values("table1")
 
 
+#: The keys of ``data/afterbodies.csv`` that set the afterbody geometry.
+AFTERBODY_KEYS = ("nozzle.root_radius_over_base_radius", "nozzle.exit_radius_over_base_radius",
+                  "nozzle.length_over_base_diameter", "antenna.root_radius_over_base_radius",
+                  "antenna.lip_radius_over_base_radius", "antenna.length_over_base_diameter",
+                  "antenna.wall_thickness_over_base_diameter")
+
+
+@contextmanager
+def afterbody_rows():
+    """Turn a geometry error of the afterbodies into one naming ``data/afterbodies.csv``.
+
+    Each value may be in its range alone while together they make no shape (a wall so thick
+    that the antenna's inner radius falls inside the nozzle); the geometry then refuses it
+    without knowing the file. Inside this block such a ValueError becomes a DataFileError
+    naming the file, and the line and ``value`` column of every afterbody key.
+    """
+    try:
+        yield
+    except DataFileError:
+        raise
+    except ValueError as exc:
+        rows = {row["key"]: row for row in load_value_rows("afterbodies")}
+        where = "; ".join(f"{key} = {rows[key]['value']:g} (line {rows[key]['_line']}, "
+                          "column value)" for key in AFTERBODY_KEYS if key in rows)
+        raise DataFileError(f"afterbodies.csv: the afterbody values make no geometry: {exc}."
+                            f" The values read: {where}") from None
+
+
 @functools.cache
 def _instances() -> dict:
     """The data-built singletons of :data:`_LAZY`, made on first use."""
     m = load_values("models")
     after = load_values("afterbodies")
     diameter_ft = m["full_scale_base_diameter_in"] / 12.0
+    with afterbody_rows():
+        return _make_instances(m, after, diameter_ft)
+
+
+def _make_instances(m, after, diameter_ft) -> dict:
     return {
         # Full-scale base diameter, ft (assumed, data/models.csv: full_scale_base_diameter_in).
         "FULL_SCALE_BASE_DIAMETER_FT": diameter_ft,
@@ -128,7 +164,8 @@ def configuration(model: str, configuration_name: str = "body", scale: str = "fu
     b = body(model, scale, base_diameter_in)
     nozzle = _instances()["NOZZLE"] if configuration_name != "body" else None
     antenna = _instances()["ANTENNA"] if configuration_name == "nozzle_antenna" else None
-    return Configuration(b, nozzle, antenna)
+    with afterbody_rows():
+        return Configuration(b, nozzle, antenna)
 
 
 def moment_center_body_diameters(model: str) -> float:

@@ -22,10 +22,14 @@ import math
 from pathlib import Path
 
 __all__ = ["ParameterError", "declared_parameters", "parse_value", "resolve_parameters",
-           "show_effective_parameters", "typed", "BUILD_SET"]
+           "show_effective_parameters", "typed", "BUILD_SET", "AT_LEAST_ONE"]
 
 #: Parameters the build sets itself: name -> why a user cannot set them with ``-p``.
 BUILD_SET = {"interactive": "the build runs notebooks headless (interactive = False)"}
+
+#: Integer parameters that count something and must be at least 1 (a process count of 0
+#: would be accepted by the type and fail only inside the notebook).
+AT_LEAST_ONE = ("workers", "jobs")
 
 _TRUE = ("true", "yes", "on", "1")
 _FALSE = ("false", "no", "off", "0")
@@ -92,9 +96,12 @@ def parse_value(name: str, text: str, kind: type | None, notebook: str):
                              f"{', '.join(_TRUE + _FALSE)}")
     if kind is int:
         try:
-            return int(text)
+            value = int(text)
         except ValueError:
             raise ParameterError(f"{where} is an int; got {text!r}") from None
+        if name in AT_LEAST_ONE and value < 1:
+            raise ParameterError(f"{where} counts processes and must be >= 1; got {text!r}")
+        return value
     if kind is float:
         try:
             value = float(text)
@@ -129,6 +136,9 @@ def typed(name: str, value, kind: type, notebook: str = "this notebook"):
                              f"{value!r} (a {type(value).__name__})")
     if kind is float and not math.isfinite(value):
         raise ParameterError(f"parameter {name!r} of {notebook} must be finite; got {value!r}")
+    if kind is int and name in AT_LEAST_ONE and value < 1:
+        raise ParameterError(f"parameter {name!r} of {notebook} counts processes and must be "
+                             f">= 1; got {value!r}")
     return value
 
 

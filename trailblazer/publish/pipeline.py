@@ -279,7 +279,7 @@ class _Runner:
         except (OSError, ValueError, KeyError, TypeError):
             tail = _tail(paths["log"])
             error = (f"notebook {name}: its worker ended with code {job.process.returncode} "
-                     f"and no result (log: {paths['log']}){tail}")
+                     f"and no result (log: {paths['log']}){tail}{_disk_full(self.build_dir)}")
         outputs = self._outputs_written(job)
         executed = self.build_dir / "notebooks" / name
         if error is None:
@@ -306,6 +306,23 @@ class _Runner:
             names.append(job.notebook.name)
         self.running = []
         return names
+
+
+#: Free space below which a worker that ended without a result is said to have hit a full
+#: disk, bytes (its log, on the same disk, is then often empty).
+DISK_FULL_BYTES = 1 << 20
+
+
+def _disk_full(build_dir: Path) -> str:
+    """``"; ENOSPC: ..."`` when the build directory's file system is (nearly) full, else ""."""
+    try:
+        usage = shutil.disk_usage(build_dir)
+    except OSError:
+        return ""
+    if usage.free >= DISK_FULL_BYTES:
+        return ""
+    return (f"; ENOSPC: no space left on device: the file system of {build_dir} has "
+            f"{usage.free} bytes free")
 
 
 def _tail(log: Path, lines: int = 15) -> str:

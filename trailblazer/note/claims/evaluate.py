@@ -42,6 +42,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 from pathlib import Path
 
 from trailblazer.note.claims.register import (
@@ -79,6 +80,21 @@ _RANK = {
 # Results of a build
 # ---------------------------------------------------------------------------------------
 
+class _DuplicateKey(ValueError):
+    """A JSON object gives one key twice (json keeps the last value without a word)."""
+
+
+def _refuse_duplicate_keys(pairs):
+    seen = {}
+    for key, value in pairs:
+        if key in seen:
+            raise _DuplicateKey(f"key {key!r} appears twice in one object (values "
+                                f"{seen[key]!r:.40} and {value!r:.40}); which one to score "
+                                "is ambiguous")
+        seen[key] = value
+    return seen
+
+
 def load_results(results_dir: Path | str) -> tuple[dict[str, dict], list[str]]:
     """Read every ``<stem>.json`` of a build's ``results/`` folder.
 
@@ -96,7 +112,15 @@ def load_results(results_dir: Path | str) -> tuple[dict[str, dict], list[str]]:
         if path.stem in OWN_RESULTS:
             continue
         try:
-            content = json.loads(path.read_text(encoding="utf-8"))
+            content = json.loads(path.read_text(encoding="utf-8"),
+                                 object_pairs_hook=_refuse_duplicate_keys)
+        except _DuplicateKey as exc:
+            unreadable.append(f"{path.name}: {exc}")
+            continue
+        except RecursionError:
+            unreadable.append(f"{path.name}: nested too deeply to read (more levels than "
+                              f"Python's recursion limit, {sys.getrecursionlimit()})")
+            continue
         except (OSError, ValueError) as exc:
             unreadable.append(f"{path.name}: not valid JSON ({exc})")
             continue

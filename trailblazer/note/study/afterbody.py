@@ -80,7 +80,9 @@ def configuration(model: str, reading: str | None = None,
     base = bodies.configuration(model, "nozzle")
     if reading is None:
         return base
-    return Configuration(base.body, base.nozzle, antenna(reading, lip_radius_over_base_radius))
+    with bodies.afterbody_rows():   # name data/afterbodies.csv when no shape results
+        return Configuration(base.body, base.nozzle,
+                             antenna(reading, lip_radius_over_base_radius))
 
 
 @functools.cache

@@ -1,0 +1,141 @@
+"""The build and the data under the second reliability review's records B07, B20, B22, B25
+and Y22: a process count of 0 is refused at parse time, a full disk is named (ENOSPC and
+the path), a read-only checkout is one line, exported CSV cells cannot run as spreadsheet
+formulas, and an impossible afterbody geometry names ``data/afterbodies.csv``, its lines and
+column.
+"""
+
+from __future__ import annotations
+
+import errno
+import os
+import shutil
+import subprocess
+import sys
+import textwrap
+from collections import namedtuple
+
+import pandas as pd
+import pytest
+from conftest import ROOT
+
+from trailblazer import cli
+from trailblazer.publish import export, parameters, pipeline
+
+NB11 = "11_reconstruction.ipynb"
+
+
+@pytest.mark.parametrize("text", ["0", "-2"])
+def test_a_process_count_below_one_is_refused_when_parsed(text):   # B07
+    with pytest.raises(parameters.ParameterError) as info:
+        parameters.parse_value("workers", text, int, NB11)
+    assert str(info.value) == (f"parameter 'workers' of {NB11} counts processes and must be "
+                               f">= 1; got {text!r}")
+
+
+def test_a_process_count_below_one_is_refused_inside_the_notebook_too():
+    with pytest.raises(parameters.ParameterError, match="counts processes and must be >= 1"):
+        parameters.typed("workers", 0, int, NB11)
+    assert parameters.typed("workers", 2, int, NB11) == 2
+    assert parameters.parse_value("workers", "3", int, NB11) == 3
+
+
+def test_the_build_refuses_p_workers_0_before_running_anything(tmp_path):   # B07
+    result = subprocess.run([sys.executable, "-m", "trailblazer", "build", "--fast", "--only",
+                             "11", "--no-book", "-p", "workers", "0", "--build-dir",
+                             str(tmp_path / "b")], cwd=ROOT, capture_output=True, text=True,
+                            timeout=300)
+    assert result.returncode == 1
+    assert "parameter 'workers' of 11_reconstruction.ipynb counts processes" in result.stderr
+    assert not (tmp_path / "b" / "notebooks").exists() or \
+        not list((tmp_path / "b" / "notebooks").glob("*.ipynb"))
+
+
+def test_a_full_disk_is_named_with_enospc_and_the_path(tmp_path, monkeypatch):   # B20
+    Usage = namedtuple("Usage", "total used free")
+    monkeypatch.setattr(shutil, "disk_usage", lambda path: Usage(1536000, 1536000, 0))
+    note = pipeline._disk_full(tmp_path)
+    assert note == (f"; ENOSPC: no space left on device: the file system of {tmp_path} has "
+                    "0 bytes free")
+    monkeypatch.setattr(shutil, "disk_usage", lambda path: Usage(10**9, 10**8, 9 * 10**8))
+    assert pipeline._disk_full(tmp_path) == ""
+
+
+@pytest.mark.parametrize("code, name", [(errno.EROFS, "EROFS"), (errno.ENOSPC, "ENOSPC"),
+                                        (errno.ENOTDIR, "ENOTDIR")])
+def test_an_os_error_of_the_build_is_one_line_naming_errno_and_path(monkeypatch, capsys,
+                                                                    tmp_path, code, name):
+    path = str(tmp_path / "build" / "failed" / "01_cpmax.ipynb")   # B22's path
+
+    def failing(**kwargs):
+        raise OSError(code, os.strerror(code), path)
+
+    monkeypatch.setattr(cli, "build", failing)
+    assert cli.main(["build", "--fast", "--build-dir", str(tmp_path / "build")]) == 1
+    err = capsys.readouterr().err
+    assert err.strip() == f"build failed: {name} {os.strerror(code)}: {path}"
+
+
+@pytest.mark.parametrize("cell, safe", [
+    ("=cmd|' /C calc'!A0", "'=cmd|' /C calc'!A0"),    # B25
+    ("+1+1", "'+1+1"), ("-1+2", "'-1+2"), ("@SUM(A1)", "'@SUM(A1)"),
+    ("\t=1", "'\t=1"), ("\r=1", "'\r=1"),
+    ("-0.5", "-0.5"), ("+3e5", "+3e5"), ("plain text", "plain text"), ("", ""),
+])
+def test_formula_cells_get_a_leading_quote_and_numbers_stay(cell, safe):
+    assert export.formula_safe_text(cell) == safe
+
+
+def test_exported_figure_csv_is_formula_safe(tmp_path, monkeypatch):   # B25
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    monkeypatch.setenv("TRAILBLAZER_BUILD_DIR", str(tmp_path))
+    monkeypatch.delenv("TRAILBLAZER_OUTPUT_LOG", raising=False)
+    frame = pd.DataFrame({"value": [-0.5, 1.0], "note": ["=cmd|' /C calc'!A0", "-x"]})
+    fig, ax = plt.subplots()
+    ax.plot([0, 1], [0, 1])
+    export.save_figure(fig, "zz_test", frame, notebook="x.ipynb", caption="c",
+                       columns={"value": "a number, 1", "note": "a note"}, show=False)
+    plt.close(fig)
+    text = (tmp_path / "figures" / "zz_test.csv").read_text()
+    assert text.splitlines() == ["value,note", "-0.5,'=cmd|' /C calc'!A0", "1,'-x"]
+    assert frame["note"][0] == "=cmd|' /C calc'!A0"   # the caller's frame is untouched
+
+
+def test_an_impossible_afterbody_geometry_names_the_file_lines_and_column(tmp_path):   # Y22
+    data = tmp_path / "data"
+    shutil.copytree(ROOT / "data", data)
+    path = data / "afterbodies.csv"
+    key = "antenna.wall_thickness_over_base_diameter"
+    lines = path.read_text().splitlines()
+    line = next(i for i, text in enumerate(lines) if text.startswith(key + ","))
+    lines[line] = lines[line].replace(f"{key},0.02,", f"{key},0.08,")
+    path.write_text("\n".join(lines) + "\n")
+    script = textwrap.dedent("""
+        import sys
+        from pathlib import Path
+        from trailblazer.note import data
+        data.DATA_DIR = Path(sys.argv[1])
+        from trailblazer.note import bodies
+        from trailblazer.note.study import afterbody
+        for make in (lambda: bodies.configuration("model1", "nozzle_antenna"),
+                     lambda: afterbody.configuration("model1", "axis", 0.7)):
+            try:
+                make()
+                print("built")
+            except data.DataFileError as exc:
+                print(exc)
+    """)
+    result = subprocess.run([sys.executable, "-c", script, str(data)], cwd=ROOT,
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    messages = result.stdout.strip().splitlines()
+    assert len(messages) == 2, result.stdout
+    for message in messages:
+        assert message.startswith("afterbodies.csv: the afterbody values make no geometry: "
+                                  "antenna inner radius"), message
+        assert "must exceed the nozzle radius" in message
+        assert f"{key} = 0.08 (line {line + 1}, column value)" in message
