@@ -126,3 +126,80 @@ def test_planet_functions_still_agree_with_closed_forms_outside_the_refused_regi
     # a latitude of exactly +-90 deg is accepted (the pole)
     pole = pn.ecef_from_geodetic(pn.WGS84_J2, math.pi / 2, 0.0, 0.0)
     assert pole[2] == pytest.approx(pn.WGS84_J2.polar_radius_m, rel=1e-12)
+
+
+# --- the review's clear errors and handled edge cases stay so ------------------------------
+
+def _grid_atmosphere(**columns):
+    base = {"temperature_K": np.ones(11), "pressure_Pa": np.ones(11),
+            "density_kg_m3": np.ones(11), "speed_of_sound_m_s": np.ones(11)}
+    base.update(columns)
+    return tb.TabulatedAtmosphere("x", np.arange(11.0), base["temperature_K"],
+                                  base["pressure_Pa"], base["density_kg_m3"],
+                                  base["speed_of_sound_m_s"])
+
+
+CLEAR = {
+    "A01": (lambda L: pl.LawSet(mach=1.0, gamma=1.4), "mach must be > 1.0, got 1.0"),
+    "A02": (lambda L: pl.LawSet(mach=math.nan, gamma=1.4), "mach must be finite, got nan"),
+    "A05": (lambda L: pl.SurfaceLaw("newtonian"), "SurfaceLaw.windward must be one of"),
+    "A07": (lambda L: pl.LawSet.preset("bogus", 6.8, 1.4), "preset must be one of"),
+    "A08": (lambda L: pl.LawSet(6.8, 1.4, detached="x"), "LawSet.detached must be one of"),
+    "A14": (lambda L: pl.windward_cp("bogus", 0.5, L), "windward law must be one of"),
+    "A16": (lambda L: pl.surface_cp([0.5], ["wing"], [True], L), "kinds must be in"),
+    "A19": (lambda L: pl.surface_cp_fraction([0.5], ["nose"], [1.5], L),
+            "visible_fraction must be in [0.0, 1.0], got 1.5"),
+    "A23": (lambda L: li.vacuum_cp(0.5), "mach must be > 1.0, got 0.5"),
+    "A25": (lambda L: li.tangent_wedge_cp(-0.1, 6.8), "deflection_rad must be in [0.0, "),
+    "A26": (lambda L: li.tangent_wedge_cp(1.4, 6.8), "deflection_rad must be in [0.0, "),
+    "A32": (lambda L: li.prandtl_meyer_mach(5.0), "nu_rad must be in [0.0, "),
+    "A35": (lambda L: pn.Planet("x", -1.0, 6.4e6), "gm_m3_s2 must be in [0.0, 1e+26]"),
+    "A37": (lambda L: pn.Planet("x", 3.986e14, 6.4e6, rotation_rate_rad_s=1.0),
+            "rotation_rate_rad_s must be in [-0.001, 0.001], got 1.0"),
+    "A38": (lambda L: pn.Planet("x", 3.986e14, math.nan),
+            "equatorial_radius_m must be finite, got nan"),
+    "A47": (lambda L: wd.ConstantWind((math.nan, 0, 0)),
+            "velocity_ned_m_s must be finite, got nan"),
+    "A49": (lambda L: wd.ConstantWind((1, 2)),
+            "velocity_ned_m_s must have 3 components (north, east, down), got 2"),
+    "A55": (lambda L: tb.TabulatedAtmosphere("x", [], [], [], [], []),
+            "altitude_m must be a 1-D increasing grid with >= 2 points"),
+    "A56": (lambda L: _grid_atmosphere(temperature_K=np.full(11, math.nan)),
+            "temperature_K must be finite and > 0 on every grid altitude"),
+    "A62": (lambda L: _grid_atmosphere(density_kg_m3=-np.ones(11)),
+            "density_kg_m3 must be finite and > 0 on every grid altitude"),
+    "A65": (lambda L: tb.Exponential(scale_height_m=0),
+            "scale_height_m must be in [1.0, 1000000000000.0] m, got 0.0 m"),
+    "A68": (lambda L: tb.atmosphere_by_name("US1976"),
+            "atmosphere model must be one of ['ardc1959', 'us1976', 'vacuum'], got 'US1976'"),
+}
+
+
+@pytest.mark.parametrize("record", sorted(CLEAR))
+def test_clear_errors_of_the_review_stay_clear(record, laws):
+    call, words = CLEAR[record]
+    with pytest.raises(ValueError) as info:
+        call(laws)
+    assert words in str(info.value), str(info.value)
+
+
+def test_edge_inputs_the_review_found_handled(laws):
+    assert pl.windward_cp("tangent_cone", [], laws).shape == (0,)                    # A11
+    cp = pl.windward_cp("tangent_cone", np.array([0, 1], dtype=int), laws)           # A13
+    assert cp[0] == 0.0 and cp[1] == pytest.approx(laws.cp_max, rel=0.2)
+    assert pl.surface_cp([], [], [], laws).shape == (0,)                             # A17
+    big = pl.surface_cp(np.full((20, 2000), 0.5), ["nose"] * 2000,                   # A22
+                        np.ones((20, 2000), dtype=bool), laws)
+    assert big.shape == (20, 2000)
+    gamma, mach = 1.4, 6.8                                                           # A31
+    assert li.prandtl_meyer_cp(3.0, mach, gamma) == pytest.approx(-2 / (gamma * mach**2),
+                                                                  rel=1e-12)
+    lat, lon, h = pn.geodetic_from_ecef(pn.WGS84_J2, [math.nan, 0.0, 0.0])           # A43
+    assert math.isnan(lat) and math.isnan(h)
+    shear = wd.LinearShear(0.0, (0, 0, 0), 1000.0, (10, 0, 0))                       # A52
+    assert np.all(np.isnan(shear(math.nan)))
+    assert list(wd.ConstantWind((1, 2, 3))(math.nan)) == [1.0, 2.0, 3.0]             # A53
+    ints = tb.TabulatedAtmosphere("x", np.arange(11), *[np.ones(11, dtype=int)] * 4)  # A58
+    assert ints(5.0).density_kg_m3 == 1.0
+    many = _grid_atmosphere()                                                        # A61
+    assert many(3.5).temperature_K == 1.0

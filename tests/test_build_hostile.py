@@ -139,3 +139,45 @@ def test_an_impossible_afterbody_geometry_names_the_file_lines_and_column(tmp_pa
                                   "antenna inner radius"), message
         assert "must exceed the nozzle radius" in message
         assert f"{key} = 0.08 (line {line + 1}, column value)" in message
+
+
+# --- the review's other B records (-p and --only) stay clear ------------------------------
+
+NB07 = "07_aerodynamics_fig05_08.ipynb"
+
+
+@pytest.mark.parametrize("record, name, text, kind, words", [
+    ("B01", "law_spread", "inf", bool, "is a bool; got 'inf', expected one of true, yes"),
+    ("B02", "law_spread", "nan", bool, "is a bool; got 'nan'"),
+    ("B04", "workers", "", int, "is an int; got ''"),
+    ("B05", "workers", "[1, 2]", int, "is an int; got '[1, 2]'"),
+])
+def test_a_parameter_value_of_the_wrong_type_is_refused(record, name, text, kind, words):
+    with pytest.raises(parameters.ParameterError) as info:
+        parameters.parse_value(name, text, kind, NB07)
+    assert str(info.value) == f"parameter {name!r} of {NB07} {words}" or \
+        words in str(info.value), str(info.value)
+
+
+@pytest.mark.parametrize("record, argv, words", [
+    ("B08", ["--only", "zzz", "07", "-p", "law_spread", "maybe"],
+     "parameter 'law_spread' of 07_aerodynamics_fig05_08.ipynb is a bool; got 'maybe'"),
+    ("B10", ["--only", "../notebooks/01_cpmax.ipynb"],
+     "matching ['../notebooks/01_cpmax.ipynb']"),
+    ("B11", ["--only", "0"], "matching ['0']"),
+    ("B13", ["--only", "07", "-p", "law_spread", "true", "-p", "law_spread", "false"],
+     "parameter 'law_spread' given more than once"),
+])
+def test_bad_only_and_parameter_arguments_run_nothing(record, argv, words, capsys, tmp_path):
+    build = tmp_path / "b"
+    assert cli.main(["build", "--fast", "--no-book", "--build-dir", str(build), *argv]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("build failed: ") and words in err, err
+    assert not build.exists() or not list((build / "notebooks").glob("*.ipynb"))
+
+
+def test_an_unknown_task_prints_the_usage(tmp_path):   # T02
+    result = subprocess.run([sys.executable, "tasks.py", "bogus"], cwd=ROOT,
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2
+    assert "tasks.py" in result.stdout + result.stderr

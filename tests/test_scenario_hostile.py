@@ -180,3 +180,159 @@ def test_values_the_engine_refuses_are_refused_by_the_key(key, value):   # S29-S
     with pytest.raises(ScenarioError) as info:
         parse_scenario(exponential(**{key: value}), "exp.toml")
     assert str(info.value).startswith(f"exp.toml: key 'atmosphere.{key}': must be in ")
+
+
+# --- the review's other S records: still a clear error naming the key, or handled ---------
+
+PLANET = {"equatorial_radius_ft": 2.0925e7, "gm_ft3_s2": 1.4076e16}
+
+
+def _set(**tables):
+    """A change of the base case: ``table={...}`` replaces keys of that table (None: drop)."""
+    def change(doc):
+        for table, keys in tables.items():
+            if keys is None:
+                doc.pop(table, None)
+                continue
+            target = doc.setdefault(table, {})
+            for key, value in keys.items():
+                if value is None:
+                    target.pop(key, None)
+                else:
+                    target[key] = value
+        return doc
+    return change
+
+
+def _replace(table, content):
+    def change(doc):
+        doc[table] = content
+        return doc
+    return change
+
+
+DRAG_TABLE = {"model": "drag", "reference_area_ft2": 0.2}
+EXP = dict(EXPONENTIAL)
+
+CLEAR_RECORDS = {
+    "S02": (_replace("planet", dict(PLANET, gm_ft3_s2=-1.4e16)), "planet.gm_ft3_s2",
+            "must be in [0.0, 1e+27], got -1.4e+16"),
+    "S05": (_replace("planet", dict(PLANET, j2=0.5)), "planet.j2", "must be in [-0.1, 0.1]"),
+    "S07": (_set(planet={"gm_ft3_s2": 1.4e16}), "planet.gm_ft3_s2",
+            "give either model (a named planet) or the planet's constants, not both"),
+    "S08": (_replace("planet", dict(PLANET, equatorial_radius_ft=0.0)),
+            "planet.equatorial_radius_ft", "must be in [1000.0, 1000000000000.0], got 0.0"),
+    "S11": (_replace("planet", dict(PLANET, gm_ft3_s2="1.4e16")), "planet.gm_ft3_s2",
+            "must be a number, got str '1.4e16'"),
+    "S13": (_replace("planet", {}), "planet.model", "missing: give a named model"),
+    "S14": (_replace("planet", dict(PLANET, flattening=math.nan)), "planet.flattening",
+            "must be finite, got nan"),
+    "S16": (_replace("wind", {"model": "linear_shear", "lower_altitude_ft": 1000.0,
+                              "lower_velocity_ned_ft_s": [0.0, 0.0, 0.0],
+                              "upper_altitude_ft": 1000.0,
+                              "upper_velocity_ned_ft_s": [10.0, 0.0, 0.0]}),
+            "wind.upper_altitude_ft", "must be above lower_altitude_ft = 1000.0, got 1000.0"),
+    "S17": (_replace("wind", {"model": "constant", "velocity_ned_ft_s": [5000.0, 0.0, 0.0]}),
+            "wind.velocity_ned_ft_s", "north component must be in [-3280.8, 3280.8] ft/s"),
+    "S19": (_replace("wind", {"model": "constant", "velocity_ned_ft_s": [math.nan, 0, 0]}),
+            "wind.velocity_ned_ft_s", "must hold finite numbers"),
+    "S20": (_replace("wind", {"model": "constant"}), "wind.velocity_ned_ft_s",
+            "missing (required)"),
+    "S22": (_replace("wind", {"model": "linear_shear", "lower_altitude_ft": -1e5,
+                              "lower_velocity_ned_ft_s": [0.0, 0.0, 0.0],
+                              "upper_altitude_ft": 1000.0,
+                              "upper_velocity_ned_ft_s": [10.0, 0.0, 0.0]}),
+            "wind.lower_altitude_ft", "must be in [-30000.0, 30000000.0], got -100000.0"),
+    "S23": (_replace("wind", {"model": "gust"}), "wind.model",
+            "must be one of ['constant', 'linear_shear', 'none'], got 'gust'"),
+    "S26": (_replace("atmosphere", dict(EXP, scale_height_ft=0.0)),
+            "atmosphere.scale_height_ft", "must be in ["),
+    "S28": (_replace("atmosphere", dict(EXP, top_ft=1000.0)), "initial.altitude_ft",
+            "must be in [0, 1000] ft for atmosphere 'exponential', got 30000.0"),
+    "S32": (_set(atmosphere={"scale_height_ft": 2e4}), "atmosphere.scale_height_ft",
+            "unknown key"),
+    "S34": (_replace("atmosphere", dict(EXP, temperature_dgR=0.0)),
+            "atmosphere.temperature_dgR", "must be in ["),
+    "S37": (_set(aero={"cd": -0.1}), "aero.cd", "must be in [0.0, 100.0], got -0.1"),
+    "S38": (_replace("aero", dict(DRAG_TABLE, mach=[0.0, 2.0], cd_mach=[0.1, -0.2])),
+            "aero.cd_mach", "every value must be in [0, 100], got [0.1, -0.2]"),
+    "S40": (_replace("aero", dict(DRAG_TABLE, mach=[0.0, 1.0, 2.0], cd_mach=[0.1, 0.2])),
+            "aero.cd_mach", "must be a list of 3 numbers, got [0.1, 0.2]"),
+    "S41": (_replace("aero", dict(DRAG_TABLE, mach=[0.0, 2.0, 1.0], cd_mach=[0.1] * 3)),
+            "aero.mach", "must hold at least 2 Mach numbers increasing strictly"),
+    "S43": (_set(aero={"span_ft": 1.0}), "aero.chord_ft", "missing (required)"),
+    "S44": (_set(aero={"reference_area_ft2": 0.0}), "aero.reference_area_ft2",
+            "must be in (0.0, 10000.0], got 0.0"),
+    "S46": (_replace("aero", dict(DRAG_TABLE, mach=[], cd_mach=[])), "aero.mach",
+            "must hold at least 2 Mach numbers"),
+    "S47": (_set(run={"duration_s": 1e9}), "run.duration_s",
+            "must be in (0, 1000000.0], got 1000000000.0"),
+    "S49": (_set(run={"output_step_s": 1e-9}), "run.output_step_s",
+            "gives 30000000001 output rows, above the budget of 1000000 rows"),
+    "S52": (_set(integrator={"max_step_s": 5e-324}), "integrator.max_step_s",
+            "= inf steps, above the step budget max_steps = 1000000"),
+}
+
+
+@pytest.mark.parametrize("record", sorted(CLEAR_RECORDS))
+def test_a_bad_key_names_the_file_the_key_and_the_range(record):
+    change, key, words = CLEAR_RECORDS[record]
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(change(base()), f"{record}.toml")
+    message = str(info.value)
+    assert message.startswith(f"{record}.toml: key '{key}': "), message
+    assert words in message, message
+
+
+@pytest.mark.parametrize("record, text, words", [
+    ("S64", "[" + ".".join(["a"] * 20000) + "]\n", "key 'a': unknown key"),
+    ("S67", BASE.replace('name = "t"', 'name = "t"\n"name" = "u"'),
+     "not valid TOML: Cannot overwrite a value"),
+    ("S68", BASE + "[run]\nduration_s = 1.0\n", "not valid TOML: Cannot declare ('run',) twice"),
+    ("S70", BASE.replace("cd = 0.1", "cd = 0.1\ncd = 0.2"),
+     "not valid TOML: Cannot overwrite a value"),
+])
+def test_malformed_toml_names_the_file_and_the_problem(tmp_path, record, text, words):
+    path = tmp_path / f"{record}.toml"
+    path.write_text(BASE + text if record == "S64" else text)
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(path)
+    assert words in str(info.value)
+
+
+@pytest.mark.parametrize("record, change", [
+    ("S04", _replace("planet", dict(PLANET, flattening=0.1, j2=0.1))),
+    ("S35", _replace("aero", dict(DRAG_TABLE, mach=[0.0, 1.0, 2.0], cd_mach=[0.3, 0.2, 0.1]))),
+    ("S56", _set(scenario={"name": "🚀 émoji ünïcode ✓"})),
+    ("S59", _set(scenario={"name": "<script>alert(1)</script>",
+                           "description": "<img src=x onerror=alert(1)>"})),
+    ("S62", _set(scenario={"description": "d" * 1_000_000})),
+])
+def test_edge_inputs_the_review_found_handled_still_parse(record, change):
+    sim = parse_scenario(change(base()), f"{record}.toml")
+    assert sim.duration_s == 30.0
+
+
+def test_no_gravity_and_no_air_keeps_the_body_where_it_is():   # S01
+    doc = _replace("planet", dict(PLANET, gm_ft3_s2=0.0))(base())
+    doc["atmosphere"] = {"model": "vacuum"}
+    result, table = sc.run_scenario(parse_scenario(doc, "S01.toml"))
+    assert len(table) == 301
+    assert table["altitudeMsl_ft"].to_numpy() == pytest.approx(30000.0, abs=1e-6)
+
+
+def test_an_updraft_blows_a_light_sphere_upward():   # S25
+    doc = _replace("wind", {"model": "constant",
+                            "velocity_ned_ft_s": [0.0, 0.0, -3000.0]})(base())
+    result, table = sc.run_scenario(parse_scenario(doc, "S25.toml"))
+    assert table["altitudeMsl_ft"].iloc[-1] > 30000.0
+
+
+def test_a_step_budget_of_one_stops_the_run_with_code_3(tmp_path, capsys):   # S53
+    doc = BASE + "[integrator]\nmax_steps = 1\n"
+    path = tmp_path / "S53.toml"
+    path.write_text(doc)
+    code = sc.simulate_command(path, tmp_path / "S53.csv", progress=False)
+    err = capsys.readouterr().err
+    assert code == 3
+    assert "stopped after 1 integrator steps" in err and "Traceback" not in err

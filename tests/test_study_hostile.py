@@ -188,3 +188,12 @@ def test_an_unexpected_error_in_the_study_is_one_line(monkeypatch, capsys, tmp_p
     assert code == 1
     assert err.strip().splitlines()[-1] == "study failed: MemoryError: Unable to allocate " \
                                            "3.07 EiB"
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["--seed", "abc"], "argument --seed: invalid int value: 'abc'"),    # Y04
+    (["--factor", "mach"], "unrecognized arguments: --factor mach"),     # Y05
+])
+def test_unknown_or_untyped_study_flags_are_argparse_errors(argv, words, capsys):
+    code, out, err = run_cli(["study", *argv], capsys)
+    assert code == 2 and words in err

@@ -305,7 +305,7 @@ def parse_scenario(data: dict, source: str = "<scenario>") -> Simulation:
     floor_ft = run.number("altitude_floor_ft", 0, 3.0e7)
     # a subnormal step gives an infinite ratio: no row count to take the floor of
     ratio = duration / step
-    rows = output_rows(duration, step) if ratio <= MAX_OUTPUT_ROWS else math.inf
+    rows = output_rows(duration, step) if math.isfinite(ratio) else math.inf
     if rows > MAX_OUTPUT_ROWS:
         run.fail("output_step_s", f"duration_s / output_step_s = {duration:g} / {step:g} "
                                   f"gives {rows} output rows, above the budget of "
