@@ -181,3 +181,12 @@ def test_an_unknown_task_prints_the_usage(tmp_path):   # T02
                             capture_output=True, text=True, timeout=120)
     assert result.returncode == 2
     assert "tasks.py" in result.stdout + result.stderr
+
+
+def test_an_empty_worker_log_gets_the_builds_message(tmp_path):   # B20
+    log = tmp_path / "03.log"
+    log.write_text("")
+    pipeline._note_in_empty_log(log, "notebook 03: its worker ended; ENOSPC: ...")
+    assert log.read_text() == "[trailblazer build] notebook 03: its worker ended; ENOSPC: ...\n"
+    pipeline._note_in_empty_log(log, "another message")   # a log with content is kept
+    assert "another" not in log.read_text()

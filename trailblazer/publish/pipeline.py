@@ -293,6 +293,8 @@ class _Runner:
                 error += f" (executed copy: {failed}; log: {paths['log']})"
         for key in ("spec", "result", "outputs_log"):
             _remove(paths[key])
+        if error is not None:
+            _note_in_empty_log(paths["log"], error)
         return error, seconds
 
     def stop_all(self) -> list[str]:
@@ -323,6 +325,19 @@ def _disk_full(build_dir: Path) -> str:
         return ""
     return (f"; ENOSPC: no space left on device: the file system of {build_dir} has "
             f"{usage.free} bytes free")
+
+
+def _note_in_empty_log(log: Path, error: str) -> None:
+    """Write ``error`` into a worker's log that stayed empty (its writes hit a full disk).
+
+    Called after the failed run's outputs were removed, so there is usually room again; a
+    log that still cannot be written is left as it is (the build's message says why).
+    """
+    try:
+        if log.is_file() and log.stat().st_size == 0:
+            log.write_text(f"[trailblazer build] {error}\n", encoding="utf-8")
+    except OSError:
+        pass
 
 
 def _tail(log: Path, lines: int = 15) -> str:
