@@ -336,3 +336,40 @@ def test_a_step_budget_of_one_stops_the_run_with_code_3(tmp_path, capsys):   # S
     err = capsys.readouterr().err
     assert code == 3
     assert "stopped after 1 integrator steps" in err and "Traceback" not in err
+
+
+def test_the_strongest_gravity_on_the_smallest_planet_hits_the_ground():   # S10
+    doc = _replace("planet", {"equatorial_radius_ft": 1000.0, "gm_ft3_s2": 1e27})(base())
+    result, table = sc.run_scenario(parse_scenario(doc, "S10.toml"))
+    assert result.status == "ground impact"
+    assert table["altitudeMsl_ft"].iloc[-1] == pytest.approx(0.0, abs=1e-3)
+
+
+def test_long_comments_are_read(tmp_path):   # S61, scaled to 5 MB
+    path = tmp_path / "S61.toml"
+    path.write_text(("#" + "c" * 999 + "\n") * 5000 + BASE)
+    assert load_scenario(path).duration_s == 30.0
+
+
+@pytest.mark.parametrize("record", ["S71", "S79"])
+def test_an_output_symlink_is_replaced_and_its_target_untouched(tmp_path, record, capsys):
+    scenario = tmp_path / "s.toml"
+    scenario.write_text(BASE)
+    decoy = tmp_path / "decoy"
+    decoy.write_text("root:x:0:0\n")
+    link = tmp_path / "out.csv"
+    link.symlink_to(decoy if record == "S71" else tmp_path / "no_such_dir" / "x.csv")
+    assert sc.simulate_command(scenario, link, progress=False) == 0
+    assert not link.is_symlink() and link.read_text().startswith("time")
+    assert decoy.read_text() == "root:x:0:0\n"
+    assert not (tmp_path / "no_such_dir").exists()
+
+
+def test_the_csv_can_go_to_standard_output(tmp_path):   # S76
+    scenario = tmp_path / "s.toml"
+    scenario.write_text(BASE)
+    result = subprocess.run([sys.executable, "-m", "trailblazer", "simulate", str(scenario),
+                             "-o", "/dev/stdout", "-q"], cwd=ROOT, capture_output=True,
+                            text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.startswith("time") and len(result.stdout.splitlines()) == 302

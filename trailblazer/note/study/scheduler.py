@@ -137,7 +137,7 @@ def connect(address: str, timeout_s: float = CONNECT_TIMEOUT_S,
     try:
         from distributed import Client
 
-        client = Client(address, timeout=timeout_s, set_as_default=False)
+        client = Client(address, timeout=timeout_s)
     except Exception as exc:  # noqa: BLE001 - one line, whatever the client raised
         raise SchedulerError(address, f"the client could not connect: "
                                       f"{type(exc).__name__}: {_first_line(exc)}") from None
