@@ -194,3 +194,36 @@ def test_kill_9_of_a_build_in_its_book_phase_leaves_no_jupyter_book(tmp_path):
 def test_the_parent_death_signal_is_accepted_on_linux():
     # prctl(PR_SET_PDEATHSIG, 0) clears it again: the call itself is what is checked
     assert lifetime.set_parent_death_signal(0) is True
+
+
+def test_ctrl_c_of_a_study_is_one_line_and_leaves_no_worker(tmp_path):   # Y17
+    import signal
+
+    command = [sys.executable, "-m", "trailblazer", "study", "--runs", "1", "--workers", "2",
+               "--build-dir", str(tmp_path / "build"), "-q"]
+    popen = subprocess.Popen(command, cwd=ROOT, env=_env(), stdin=subprocess.DEVNULL,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             start_new_session=True)
+    try:
+        _wait_for(psutil.Process(popen.pid),
+                  lambda lines: sum("LokyProcess" in line for line in lines) >= 2,
+                  "the study's two loky workers")
+        # the review's Y17: Ctrl-C once the workers have finished a batch (a cache file)
+        cache = tmp_path / "build" / "study" / "cache"
+        deadline = time.monotonic() + 600
+        while not list(cache.glob("*.json")) and time.monotonic() < deadline:
+            time.sleep(0.5)
+        tree = psutil.Process(popen.pid).children(recursive=True)
+        os.killpg(popen.pid, signal.SIGINT)   # what Ctrl-C at a terminal does
+        out, err = popen.communicate(timeout=120)
+    finally:
+        if popen.poll() is None:
+            popen.kill()
+    gone, alive = psutil.wait_procs(tree, timeout=GRACE_S)
+    for proc in alive:
+        proc.kill()
+    assert popen.returncode == 130, err[-2000:]
+    assert "Traceback" not in err and "KeyboardInterrupt" not in err, err[-2000:]
+    assert err.strip().splitlines()[-1].startswith("study interrupted: finished batches are "
+                                                   "kept in the cache")
+    assert not alive, [p.pid for p in alive]

@@ -27,7 +27,8 @@ import threading
 import time
 
 __all__ = ["PR_SET_PDEATHSIG", "POLL_S", "set_parent_death_signal", "parent_death_preexec",
-           "watch_parent", "end_with_parent", "end_children_and_exit"]
+           "watch_parent", "end_with_parent", "pool_worker_initializer",
+           "end_children_and_exit"]
 
 #: ``PR_SET_PDEATHSIG`` of ``<linux/prctl.h>``.
 PR_SET_PDEATHSIG = 1
@@ -139,3 +140,15 @@ def _pool_parent() -> int | None:
 
     parent = multiprocessing.parent_process()
     return None if parent is None else parent.pid
+
+
+def pool_worker_initializer() -> None:
+    """Initializer of the study's pool workers: :func:`end_with_parent`, and no Ctrl-C.
+
+    Ctrl-C at a terminal sends SIGINT to the whole foreground process group, workers
+    included; each would print its own ``KeyboardInterrupt`` traceback. The owner handles
+    the interrupt and ends its pool, so a worker ignores SIGINT (only in a pool worker).
+    """
+    end_with_parent()
+    if _pool_parent() is not None:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)

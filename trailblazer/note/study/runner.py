@@ -179,9 +179,10 @@ def _execute(tasks, sizes, workers, scheduler, progress, description):
         else:
             from joblib import Parallel, delayed
 
-            # each loky worker ends with the study, even when the study is killed (-9)
+            # each loky worker ends with the study, even when the study is killed (-9),
+            # and leaves Ctrl-C to the study
             parallel = Parallel(n_jobs=workers, return_as="generator_unordered",
-                                initializer=lifetime.end_with_parent)
+                                initializer=lifetime.pool_worker_initializer)
             for i, result in parallel(delayed(_indexed)(i, t) for i, t in enumerate(tasks)):
                 bar.update(sizes[i])
                 yield i, result
