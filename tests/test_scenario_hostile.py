@@ -100,7 +100,7 @@ def test_a_fifo_is_refused_without_blocking(tmp_path):   # S77
     result = simulate(tmp_path, fifo, "-q")
     assert result.returncode == 2
     assert result.stderr.strip() == f"error: {fifo}: is a FIFO, not a regular file; a " \
-                                    "scenario is a TOML text file"
+                                    "scenario file is a TOML text file"
 
 
 def test_a_link_to_a_device_is_refused(tmp_path):
