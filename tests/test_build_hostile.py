@@ -70,7 +70,7 @@ def test_an_os_error_of_the_build_is_one_line_naming_errno_and_path(monkeypatch,
     def failing(**kwargs):
         raise OSError(code, os.strerror(code), path)
 
-    monkeypatch.setattr(cli, "build", failing)
+    monkeypatch.setattr(pipeline, "build", failing)
     assert cli.main(["build", "--fast", "--build-dir", str(tmp_path / "build")]) == 1
     err = capsys.readouterr().err
     assert err.strip() == f"build failed: {name} {os.strerror(code)}: {path}"

@@ -13,7 +13,6 @@ import os
 import pytest
 from test_claims import fake_values, write_build
 
-from trailblazer import cli
 from trailblazer.cli import claims_command
 from trailblazer.note import claims
 
@@ -70,7 +69,7 @@ def test_a_scorecard_that_cannot_be_written_names_the_errno(build, capsys, monke
     def refuse(card, where):
         raise OSError(code, os.strerror(code), str(where))
 
-    monkeypatch.setattr(cli, "write_scorecard", refuse)
+    monkeypatch.setattr(claims, "write_scorecard", refuse)
     assert claims_command(build_dir=build) == 1
     err = capsys.readouterr().err
     assert f": {name} " in err.strip().splitlines()[-1], err
