@@ -9,13 +9,19 @@ and what is wrong, so a typo or a value out of range never passes silently.
 from __future__ import annotations
 
 import math
+import os
+import stat
+import sys
 import tomllib
 from pathlib import Path
 
-__all__ = ["TableReader", "read_toml"]
+__all__ = ["TableReader", "read_toml", "MAX_TOML_BYTES"]
 
 _NUMBER = (int, float)
 _BOM = b"\xef\xbb\xbf"
+#: Largest TOML file read, bytes (a scenario or body file is a few kB; 64 MiB allows long
+#: comments).
+MAX_TOML_BYTES = 64 * 2**20
 
 
 class TableReader:
@@ -141,7 +147,7 @@ def read_toml(path, error=ValueError, what="TOML file") -> dict:
     """
     path = Path(path)
     try:
-        raw = path.read_bytes()
+        raw = _read_capped(path, error, what)
     except FileNotFoundError:
         raise error(f"{path}: file not found") from None
     except IsADirectoryError:
@@ -161,3 +167,29 @@ def read_toml(path, error=ValueError, what="TOML file") -> dict:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise error(f"{path}: not valid TOML: {exc}") from None
+    except RecursionError:   # a TOML bomb: thousands of nested arrays or inline tables
+        raise error(f"{path}: arrays or tables nested too deeply to read (more levels than "
+                    f"Python's recursion limit, {sys.getrecursionlimit()})") from None
+
+
+def _read_capped(path: Path, error, what: str) -> bytes:
+    """The bytes of the regular file ``path``, refusing devices, FIFOs and huge files.
+
+    ``/dev/zero`` would be read forever and a FIFO nobody writes to blocks in ``open``, so
+    the file's type is checked first (``stat`` follows links and does not block), the file
+    is opened without blocking, and at most :data:`MAX_TOML_BYTES` + 1 bytes are read.
+    """
+    mode = path.stat().st_mode
+    if stat.S_ISDIR(mode):
+        raise IsADirectoryError(str(path))
+    if not stat.S_ISREG(mode):
+        kind = ("a FIFO" if stat.S_ISFIFO(mode) else "a socket" if stat.S_ISSOCK(mode)
+                else "a device")
+        raise error(f"{path}: is {kind}, not a regular file; a {what} is a TOML text file")
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    with os.fdopen(fd, "rb") as handle:
+        raw = handle.read(MAX_TOML_BYTES + 1)
+    if len(raw) > MAX_TOML_BYTES:
+        raise error(f"{path}: larger than {MAX_TOML_BYTES} bytes "
+                    f"({MAX_TOML_BYTES // 2**20} MiB), the largest {what} read")
+    return raw

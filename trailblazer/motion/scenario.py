@@ -59,11 +59,13 @@ from trailblazer.motion.scenario_environment import (
     planet_from_table,
     wind_from_table,
 )
-from trailblazer.tomlfile import TableReader, read_toml
+from trailblazer.tomlfile import MAX_TOML_BYTES, TableReader, read_toml
 from trailblazer.units import FT, SLUG, SLUG_FT2, STANDARD_GRAVITY_FT_S2
 
 __all__ = [
     "ScenarioError",
+    "printable",
+    "MAX_SCENARIO_BYTES",
     "OutputError",
     "check_output_path",
     "write_time_history",
@@ -223,7 +225,9 @@ def parse_scenario(data: dict, source: str = "<scenario>") -> Simulation:
     duration = run.number("duration_s", 0, 1e6, required=True, strict_lower=True)
     step = run.number("output_step_s", 0, 1e4, default=0.1, strict_lower=True)
     floor_ft = run.number("altitude_floor_ft", 0, 3.0e7)
-    rows = output_rows(duration, step)
+    # a subnormal step gives an infinite ratio: no row count to take the floor of
+    ratio = duration / step
+    rows = output_rows(duration, step) if math.isfinite(ratio) else math.inf
     if rows > MAX_OUTPUT_ROWS:
         run.fail("output_step_s", f"duration_s / output_step_s = {duration:g} / {step:g} "
                                   f"gives {rows} output rows, above the budget of "
@@ -281,6 +285,19 @@ def parse_scenario(data: dict, source: str = "<scenario>") -> Simulation:
     except ValueError as exc:   # a check of the engine that the keys above did not catch
         raise ScenarioError(f"{source}: {exc}") from None
 
+
+#: Largest scenario file read, bytes (:data:`trailblazer.tomlfile.MAX_TOML_BYTES`).
+MAX_SCENARIO_BYTES = MAX_TOML_BYTES
+
+
+def printable(text: str) -> str:
+    """``text`` with control and other unprintable characters escaped (``\\n``, ``\\x1b``).
+
+    A scenario's name is echoed to the terminal; a newline or an ANSI escape in it must not
+    forge a line (``error: ...``) or change the terminal.
+    """
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
+                   for c in text)
 
 
 def load_scenario(path) -> Simulation:
@@ -437,8 +454,10 @@ def simulate_command(scenario_path, output_path, progress=True) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
 
+    shown = printable(sim.name)
+
     def report(time_s, altitude_m):
-        print(f"{sim.name}: t = {time_s:8.2f} s, altitude = {altitude_m / FT:11.1f} ft",
+        print(f"{shown}: t = {time_s:8.2f} s, altitude = {altitude_m / FT:11.1f} ft",
               file=sys.stderr)
 
     interval = min(max(sim.duration_s / 20.0, 1e-3), 1.0)
@@ -447,17 +466,17 @@ def simulate_command(scenario_path, output_path, progress=True) -> int:
         result, table = run_scenario(sim, progress=report if progress else None,
                                      progress_interval_s=interval)
     except KeyboardInterrupt:
-        print(f"error: {sim.name}: interrupted; nothing written to {output_path}",
+        print(f"error: {shown}: interrupted; nothing written to {output_path}",
               file=sys.stderr)
         return 130
     except SimulationError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+        print(f"error: {printable(str(exc))}", file=sys.stderr)
         if exc.result is None or exc.result.time_s.size == 0:
             return 3
         code, result, partial = 3, exc.result, True
         table = time_history(result)
     except ValueError as exc:
-        print(f"error: {sim.name}: {exc}", file=sys.stderr)
+        print(f"error: {shown}: {printable(str(exc))}", file=sys.stderr)
         return 3
     try:
         write_time_history(table, output_path)
@@ -465,7 +484,7 @@ def simulate_command(scenario_path, output_path, progress=True) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 4
     what = "stopped by the guard" if partial else "ended"
-    print(f"{sim.name}: {what} ({result.status}) at t = {result.time_s[-1]:.6g} s, altitude "
+    print(f"{shown}: {what} ({result.status}) at t = {result.time_s[-1]:.6g} s, altitude "
           f"{table['altitudeMsl_ft'].iloc[-1]:.1f} ft; {len(table)} rows -> {output_path}",
           file=sys.stderr)
     return code
