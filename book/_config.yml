@@ -36,6 +36,7 @@ sphinx:
     figure_captions: _ext
     page_downloads: _ext
     glue_numbers: _ext
+    citation_cff: _ext
   config:
     html_context: {default_mode: light}
     nb_ipywidgets_js: {}
@@ -55,4 +56,5 @@ sphinx:
       search_bar_text: "Search the book..."
       extra_footer: >-
         Built offline from the executed notebooks. Every figure's data is downloadable as CSV
-        (the download button of each page, and the figures index); the code is BSD-3-Clause.
+        (the download button of each page, and the figures index); the code is BSD-3-Clause, the text and figures CC BY 4.0
+        (see "How to cite, and licences").

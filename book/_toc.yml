@@ -1,4 +1,5 @@
 # Chapters follow the note's sections; executed notebooks are placed under notebooks/ at build time.
+# Part 1 is the note's own length; what the note did not do is in the part "Beyond the note".
 format: jb-book
 root: intro
 parts:
@@ -15,11 +16,6 @@ parts:
       - file: theory
         sections:
           - file: notebooks/01_cpmax
-          - file: panel_method
-          - file: notebooks/07b_panel_convergence
-          - file: pressure_laws
-            sections:
-              - file: notebooks/07c_pressure_laws
       - file: results
         sections:
           - file: notebooks/06_flowfield_fig04
@@ -28,17 +24,28 @@ parts:
         sections:
           - file: notebooks/04_table1
           - file: notebooks/08_motion_fig09_11
-          - file: notebooks/08b_allen_eggers
       - file: concluding
       - file: references
-  - caption: Reproduction
+  - caption: The reproduction's answer
     chapters:
+      - file: notebooks/99_scorecard
       - file: figures
       - file: assumptions
         sections:
           - file: notebooks/10_assumptions_table
+  - caption: Beyond the note
+    chapters:
+      - file: beyond
+      - file: computing
+      - file: panel_method
+        sections:
+          - file: notebooks/07b_panel_convergence
+      - file: pressure_laws
+        sections:
+          - file: notebooks/07c_pressure_laws
+      - file: notebooks/08b_allen_eggers
       - file: reconstruction
         sections:
           - file: notebooks/11_reconstruction
-      - file: notebooks/99_scorecard
       - file: notebooks/09_explorer
+      - file: citation

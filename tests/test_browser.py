@@ -7,6 +7,9 @@ failed request and no request off the local server; every image shows and has a 
 alt text; each notebook page shows as many images as its executed notebook has PNG outputs;
 no page shows unrendered Markdown (table pipes, ``:::`` fences) or placeholder text, and
 none is wider than the window or has a code block, table or figure wider than its column;
+no page shows a pandas or Python dump (``dtype:``, ``Name:``, an object repr, a tuple) or a
+raw pandas table; every figure is shown at 90 % of its pixel width or more, or at least
+900 px wide; the scorecard page is at most 10 000 px tall at 1280 px;
 the search page finds "Newtonian" offline. Full-page screenshots of every page go to
 ``screenshots/`` inside the build directory (``build/screenshots`` for the real build).
 
@@ -34,6 +37,10 @@ from conftest import ROOT
 from support import browser as tb
 
 SEARCH_TERM = "Newtonian"
+
+#: The scorecard page's height limit at a 1280-px window, px (one summary table, the details
+#: closed): a reader scans it in a few screens.
+SCORECARD_MAX_HEIGHT_PX = 10_000
 
 
 @pytest.fixture(scope="session")
@@ -131,6 +138,11 @@ def test_every_toc_page_loads_cleanly_offline(built_book, chromium):
     assert len(pages) >= 20
     figure_pages = [name for name in pages if expected.get(name)]
     assert figure_pages, "no notebook page with figures in the toc"
+    heights = {r.name: r.height for r in reports}
+    scorecard = next(name for name in pages if name.endswith("99_scorecard"))
+    assert 0 < heights[scorecard] <= SCORECARD_MAX_HEIGHT_PX, heights
+    shown = [f for r in reports for f in r.figures]
+    assert shown, "no figure measured"
     for report in reports:
         if report.name in figure_pages:
             assert report.images == expected[report.name]
@@ -227,6 +239,56 @@ def test_checker_reports_what_the_book_review_found(chromium, tmp_path):
     assert any("horizontal overflow" in p for p in by_page["wide_page"])
     assert any("pre scrolls sideways" in p for p in by_page["wide_code"])
     assert all(by_page.values()), by_page
+
+
+def test_checker_reports_dumps_and_small_figures(chromium, tmp_path):
+    site = write_site(tmp_path / "site")
+    matplotlib.image.imsave(site / "wide.png", np.zeros((10, 1200, 3)))
+    pages = {
+        "series": "<div class='cell_output'><pre>a    1\nName: x, dtype: object</pre></div>",
+        "frame": "<div class='cell_output'><table class='dataframe'><tr><td>1</td></tr>"
+                 "</table></div>",
+        "repr": "<p>result <code>x</code> &lt;trailblazer.Foo object at 0x7f00aa&gt;</p>",
+        "tuple": "<div class='cell_output'><pre>('model1', 'damped')</pre></div>",
+        "small": '<figure><img src="wide.png" style="width: 600px" '
+                 'alt="a wide black strip"></figure>',
+        "fine": '<figure><img src="wide.png" style="width: 1100px" '
+                'alt="a wide black strip"></figure><p>Fig. 5 (p. 5), CN = 0.5</p>',
+    }
+    for name, body in pages.items():
+        (site / f"{name}.html").write_text(page(body))
+    problems, reports = tb.check_book(site, list(pages), search_term=None, browser=chromium)
+    by_page = {name: [p for p in problems if p.startswith(f"{name}: ")] for name in pages}
+    assert any("pandas dtype line" in p for p in by_page["series"]), by_page
+    assert any("pandas Series name line" in p for p in by_page["series"]), by_page
+    assert any("raw pandas table" in p for p in by_page["frame"]), by_page
+    assert any("object repr" in p for p in by_page["repr"]), by_page
+    assert any("Python tuple" in p for p in by_page["tuple"]), by_page
+    assert any("figure shown 600 px wide, 50% of its 1200 px" in p for p in by_page["small"])
+    assert by_page["fine"] == []
+    assert all(r.height > 0 for r in reports)
+
+
+def test_dump_and_figure_rules_leave_prose_alone():
+    assert tb.dump_problems("At alpha = 0 (p. 7) the slope is (0.5, 0.6) of theory.") == []
+    assert tb.dump_problems("the two tokens exchanged ('swap with Cmq', data/table1.csv)") == []
+    assert tb.dump_problems("best: ['atmosphere=us1976', 'cn_reading=ratio']")
+    assert tb.dump_problems("dtype: float64")[0].startswith("shows a pandas dtype line")
+    assert tb.figure_problems([{"src": "a.png", "shown": 950, "natural": 2000}]) == []
+    assert tb.figure_problems([{"src": "a.png", "shown": 540, "natural": 600}]) == []
+    assert tb.figure_problems([{"src": "a.png", "shown": 500, "natural": 600}])
+
+
+def test_timeouts_scale_with_the_environment(monkeypatch):
+    monkeypatch.delenv(tb.TIMEOUT_SCALE_VARIABLE, raising=False)
+    assert tb.timeout_ms(2.0) == 2000.0
+    monkeypatch.setenv(tb.TIMEOUT_SCALE_VARIABLE, "3")
+    assert tb.timeout_ms(2.0) == 6000.0
+    assert tb.timeout_ms() == tb.PAGE_TIMEOUT_S * 3000.0
+    for bad in ("zero", "0", "-1", "1000"):
+        monkeypatch.setenv(tb.TIMEOUT_SCALE_VARIABLE, bad)
+        with pytest.raises(ValueError, match=r"TRAILBLAZER_TIMEOUT_SCALE=.*\(0, 100\]"):
+            tb.timeout_scale()
 
 
 def test_alt_text_and_width_rules():

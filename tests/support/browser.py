@@ -6,13 +6,21 @@ outside the local server, shows every image, shows as many figures as its notebo
 gives every image a meaningful alt text, shows no unrendered Markdown (table pipes, ``:::``
 fences) and no placeholder text, is no wider than the window and has no code block or table
 wider than its column,
-and the search page finds words from the text. :func:`check_book` does these checks on any
+shows no pandas or Python dump (``dtype:``, a Series' ``Name:`` line, an object repr, a
+tuple, list or dict literal, a raw ``DataFrame`` table), shows every figure at a legible size
+(90 % of its pixel width or more, or at least 900 px wide), and the search page finds words
+from the text. Each report also gives the page's height. :func:`check_book` does these checks on any
 HTML directory and returns the problems it found as plain sentences (an empty list when
 the book is fine), so a test can assert on it and a broken copy can be checked too.
 
 The browser is Debian's ``chromium`` driven by Playwright for Python (no browser download:
 :func:`launch_chromium` points Playwright at the system executable). Playwright is
 imported only inside the functions that need it, so the package imports without it.
+
+Under load every wait is longer: the page's own readiness is awaited (the ``load`` event,
+every image decoded, the fonts, MathJax's typesetting, no network activity), never a fixed
+sleep, and each wait's limit is :data:`PAGE_TIMEOUT_S` times the factor in the environment
+variable ``TRAILBLAZER_TIMEOUT_SCALE`` (default 1; :func:`timeout_ms`).
 """
 
 from __future__ import annotations
@@ -20,6 +28,7 @@ from __future__ import annotations
 import functools
 import http.server
 import json
+import os
 import re
 import tempfile
 import threading
@@ -35,6 +44,11 @@ __all__ = [
     "CHROMIUM_PATH",
     "MACHINE_PATHS",
     "PageReport",
+    "TIMEOUT_SCALE_VARIABLE",
+    "timeout_scale",
+    "timeout_ms",
+    "dump_problems",
+    "figure_problems",
     "StaticServer",
     "check_book",
     "check_page",
@@ -54,8 +68,56 @@ CHROMIUM_ARGS = (
     "--disable-background-networking", "--disable-component-update", "--disable-sync",
 )
 
-#: Seconds to wait for a page's ``load`` event, its images, or the search results.
-PAGE_TIMEOUT_S = 30.0
+#: Seconds to wait for a page's ``load`` event, its images, or the search results, before
+#: scaling by :func:`timeout_scale` (generous: a page under a load of 10 takes a few seconds).
+PAGE_TIMEOUT_S = 60.0
+
+#: Environment variable that multiplies every wait (``TRAILBLAZER_TIMEOUT_SCALE=3``).
+TIMEOUT_SCALE_VARIABLE = "TRAILBLAZER_TIMEOUT_SCALE"
+
+#: A figure is legible when shown at this fraction of its pixel width or more ...
+FIGURE_MIN_FRACTION = 0.9
+#: ... or at least this wide, px (at a 1280-px window).
+FIGURE_MIN_WIDTH_PX = 900
+
+#: What a pandas or Python dump leaves in a page's text (case-sensitive regexes): a Series'
+#: footer, an object repr, numpy scalar reprs, and tuple, list or dict literals of strings.
+DUMP_PATTERNS = (
+    (r"\bdtype: ?\w+", "a pandas dtype line"),
+    (r"(?m)^Name: [^\n]*", "a pandas Series name line"),
+    (r"<[A-Za-z_][\w.]* object at 0x[0-9a-fA-F]+>", "an object repr"),
+    (r"\bnp\.(?:float|int|bool|str)_?\d*\(", "a NumPy scalar repr"),
+    (r"\(\s*'[^'\n]{0,80}'\s*,\s*(?:'|-?\d|\))", "a Python tuple"),
+    (r"\(\s*\"[^\"\n]{0,80}\"\s*,\s*(?:\"|-?\d|\))", "a Python tuple"),
+    (r"\[\s*'[^'\n]{0,80}'\s*(?:,\s*'|\])", "a Python list"),
+    (r"\{\s*'[^'\n]{0,80}'\s*:", "a Python dict"),
+)
+
+
+def timeout_scale() -> float:
+    """The factor of every wait, from ``$TRAILBLAZER_TIMEOUT_SCALE`` (default 1).
+
+    Raises
+    ------
+    ValueError
+        When the variable is not a number in (0, 100].
+    """
+    text = os.environ.get(TIMEOUT_SCALE_VARIABLE, "").strip()
+    if not text:
+        return 1.0
+    try:
+        scale = float(text)
+    except ValueError:
+        raise ValueError(f"{TIMEOUT_SCALE_VARIABLE}={text!r} must be a number in (0, 100]") \
+            from None
+    if not 0.0 < scale <= 100.0:
+        raise ValueError(f"{TIMEOUT_SCALE_VARIABLE}={text!r} must be a number in (0, 100]")
+    return scale
+
+
+def timeout_ms(seconds: float | None = None) -> float:
+    """A wait limit for Playwright, ms: ``seconds`` (default :data:`PAGE_TIMEOUT_S`) scaled."""
+    return (PAGE_TIMEOUT_S if seconds is None else seconds) * timeout_scale() * 1000.0
 
 #: Text that must not appear in a page: paths of the machine that built it (the temporary
 #: directory, the home directory and the checkout), found at import, not typed in.
@@ -103,6 +165,40 @@ _VISIBLE_PROSE = """
   }
   lines.push(line);
   return lines.join("\\n");
+}
+"""
+
+# Everything notebook outputs show (the text of output cells, <pre> included), the number of
+# raw pandas tables, the page height, and each figure's shown and pixel widths.
+_MEASURES = """
+() => {
+  const root = document.querySelector("article.bd-article") ||
+               document.querySelector("main[role=main]") || document.body;
+  const outputs = Array.from(root.querySelectorAll(".cell_output, .output"))
+    .filter(el => !el.closest("details:not([open])"))
+    .map(el => el.innerText).join("\\n");
+  const figures = [];
+  for (const img of root.querySelectorAll("figure img, .cell_output img")) {
+    if (img.classList.contains("tb-thumb")) continue;
+    if (img.checkVisibility && !img.checkVisibility()) continue;
+    figures.push({src: img.getAttribute("src") || "",
+                  shown: Math.round(img.getBoundingClientRect().width),
+                  natural: img.naturalWidth});
+  }
+  return {outputs: outputs, dataframes: root.querySelectorAll("table.dataframe").length,
+          height: Math.max(document.documentElement.scrollHeight, document.body.scrollHeight),
+          figures: figures};
+}
+"""
+
+# Readiness of a page: every image decoded, the fonts loaded and MathJax done typesetting.
+_READY = """
+async () => {
+  if (document.fonts && document.fonts.ready) { await document.fonts.ready; }
+  if (window.MathJax && MathJax.startup && MathJax.startup.promise) {
+    await MathJax.startup.promise;
+  }
+  return true;
 }
 """
 
@@ -300,12 +396,19 @@ class PageReport:
         ``<img>`` elements in the page's main content.
     screenshot : pathlib.Path or None
         Full-page PNG, when one was asked for.
+    height : int
+        Height of the whole page at the checker's 1280-px window, px.
+    figures : tuple of dict
+        Each figure image: ``src``, ``shown`` (displayed width, px) and ``natural`` (pixel
+        width of the file).
     """
 
     name: str
     problems: tuple[str, ...]
     images: int
     screenshot: Path | None = None
+    height: int = 0
+    figures: tuple = ()
 
 
 class _Watcher:
@@ -399,14 +502,16 @@ def check_page(page, url: str, name: str, *, expected_images: int | None = None,
     watcher = _Watcher(page, origin)
     problems = watcher.problems
     try:
-        response = page.goto(url, wait_until="load", timeout=PAGE_TIMEOUT_S * 1000)
+        response = page.goto(url, wait_until="load", timeout=timeout_ms())
     except PlaywrightError as exc:  # timeouts and navigation errors
         first_line = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         return PageReport(name, (f"{name}: page did not load ({first_line})",), 0)
     if response is None or response.status >= 400:
         status = "no response" if response is None else f"HTTP {response.status}"
         return PageReport(name, (f"{name}: page did not load ({status})",), 0)
+    page.set_default_timeout(timeout_ms())
     images = page.evaluate(_WAIT_FOR_IMAGES)
+    page.evaluate(_READY)
     for image in images:
         if not image["width"]:
             problems.append(f"image not shown: {image['src']}")
@@ -416,6 +521,10 @@ def check_page(page, url: str, name: str, *, expected_images: int | None = None,
                 problems.append(f"image without meaningful alt text ({reason}): {image['src']}")
     problems.extend(text_problems(page.evaluate(_VISIBLE_PROSE)))
     problems.extend(width_problems(page.evaluate(_WIDTHS)))
+    measures = page.evaluate(_MEASURES)
+    problems.extend(dump_problems(page.evaluate(_VISIBLE_PROSE) + "\n" + measures["outputs"],
+                                  measures["dataframes"]))
+    problems.extend(figure_problems(measures["figures"]))
     main_images = page.locator(_MAIN_IMAGES).count()
     if expected_images is not None and main_images != expected_images:
         problems.append(f"{main_images} images in the page, but its notebook made "
@@ -426,11 +535,12 @@ def check_page(page, url: str, name: str, *, expected_images: int | None = None,
         if at >= 0:
             snippet = text[max(0, at - 40): at + 60].replace("\n", " ")
             problems.append(f"shows a machine path {forbidden!r}: ...{snippet}...")
-    page.wait_for_load_state("networkidle", timeout=PAGE_TIMEOUT_S * 1000)
+    page.wait_for_load_state("networkidle", timeout=timeout_ms())
     if screenshot is not None:
         screenshot.parent.mkdir(parents=True, exist_ok=True)
-        page.screenshot(path=str(screenshot), full_page=True)
-    return PageReport(name, tuple(f"{name}: {p}" for p in problems), main_images, screenshot)
+        page.screenshot(path=str(screenshot), full_page=True, timeout=timeout_ms())
+    return PageReport(name, tuple(f"{name}: {p}" for p in problems), main_images, screenshot,
+                      int(measures["height"]), tuple(measures["figures"]))
 
 
 def alt_text_problem(alt: str | None, src: str = "") -> str | None:
@@ -463,6 +573,32 @@ def text_problems(text: str) -> list[str]:
     return problems
 
 
+def dump_problems(text: str, dataframes: int = 0) -> list[str]:
+    """Pandas and Python dumps in a page's text (see :data:`DUMP_PATTERNS`), one sentence
+    each, and raw pandas tables (``<table class="dataframe">``) when ``dataframes`` > 0."""
+    problems = []
+    for pattern, what in DUMP_PATTERNS:
+        match = re.search(pattern, text)
+        if match:
+            problems.append(f"shows {what}: {_snippet(text, match.start())}")
+    if dataframes:
+        problems.append(f"shows {dataframes} raw pandas table(s) (table.dataframe): show it "
+                        "through trailblazer.publish.frames.show_frame")
+    return problems
+
+
+def figure_problems(figures: Iterable[Mapping]) -> list[str]:
+    """Figures shown too small to read: below :data:`FIGURE_MIN_FRACTION` of their pixel
+    width and narrower than :data:`FIGURE_MIN_WIDTH_PX`."""
+    problems = []
+    for fig in figures:
+        natural, shown = fig.get("natural") or 0, fig.get("shown") or 0
+        if natural and shown < FIGURE_MIN_FRACTION * natural and shown < FIGURE_MIN_WIDTH_PX:
+            problems.append(f"figure shown {shown} px wide, {shown / natural:.0%} of its "
+                            f"{natural} px: {fig.get('src', '')[:80]}")
+    return problems
+
+
 def width_problems(widths: Mapping) -> list[str]:
     """Horizontal overflow of the page and of code blocks, tables and figures in it."""
     problems = []
@@ -488,16 +624,15 @@ def check_search(page, server: StaticServer, term: str) -> list[str]:
     Sphinx's search runs in the page from ``searchindex.js``, so this works offline.
     """
     watcher = _Watcher(page, server.origin)
-    page.goto(server.url(f"search.html?q={term}"), wait_until="load",
-              timeout=PAGE_TIMEOUT_S * 1000)
+    page.goto(server.url(f"search.html?q={term}"), wait_until="load", timeout=timeout_ms())
     hits = page.locator("#search-results ul.search li")
     try:
-        hits.first.wait_for(state="attached", timeout=PAGE_TIMEOUT_S * 1000)
+        hits.first.wait_for(state="attached", timeout=timeout_ms())
     except Exception:  # Playwright's TimeoutError; the message below says what failed
         status = page.locator("#search-results").inner_text(timeout=1000) \
             if page.locator("#search-results").count() else "no #search-results element"
         watcher.problems.append(f"no results for {term!r}: {status.strip()[:200]}")
-    page.wait_for_load_state("networkidle", timeout=PAGE_TIMEOUT_S * 1000)
+    page.wait_for_load_state("networkidle", timeout=timeout_ms())
     return [f"search: {p}" for p in watcher.problems]
 
 

@@ -5,7 +5,9 @@
 executed notebooks) with the ``singlehtml`` builder into ``BUILD_DIR/singlehtml``, serves it
 on 127.0.0.1, adds the print style ``book/_print/trailblazer-print.css``, waits for the
 images and the math, and prints it through Playwright with Debian's Chromium: Letter pages,
-page numbers in the footer. Nothing leaves the machine (the page's requests are checked as
+page numbers in the footer. Every wait is on the page's own readiness (images decoded,
+MathJax done, no network activity), with limits scaled by ``TRAILBLAZER_TIMEOUT_SCALE``
+(see ``support.browser.timeout_ms``). Nothing leaves the machine (the page's requests are checked as
 in the browser test). Prints the page count.
 
 Chromium's print was kept over Sphinx's LaTeX builder: the LaTeX build drops the pasted
@@ -24,11 +26,11 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 from support.browser import (  # noqa: E402  (the script sets its own import path)
-    PAGE_TIMEOUT_S,
     StaticServer,
     _Watcher,
     find_chromium,
     launch_chromium,
+    timeout_ms,
 )
 
 ROOT = HERE.parent.parent
@@ -91,11 +93,12 @@ def print_pdf(page_path: Path, pdf_path: Path) -> list[str]:
             with StaticServer(page_path.parent) as server:
                 page = browser.new_page()
                 watcher = _Watcher(page, server.origin)
+                page.set_default_timeout(timeout_ms(240.0))
                 page.goto(server.url(page_path.name), wait_until="load",
-                          timeout=PAGE_TIMEOUT_S * 4000)
+                          timeout=timeout_ms(240.0))
                 page.add_style_tag(content=PRINT_CSS.read_text())
                 page.evaluate(_READY)
-                page.wait_for_load_state("networkidle", timeout=PAGE_TIMEOUT_S * 1000)
+                page.wait_for_load_state("networkidle", timeout=timeout_ms())
                 page.emulate_media(media="print")
                 pdf_path.parent.mkdir(parents=True, exist_ok=True)
                 page.pdf(path=str(pdf_path), format="Letter", print_background=True,

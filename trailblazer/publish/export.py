@@ -297,10 +297,13 @@ class Table:
         Columns of long identifiers (``antenna.lip_radius_over_base_radius``) that may wrap
         after each ``.`` and ``_`` (an invisible ``<wbr>`` break, so the text stays
         searchable).
+    html : iterable of str, optional
+        Columns whose cells are HTML made by the caller (links, verdict labels): shown as
+        given, not escaped. Only for text the project makes, never for text read from a file.
     """
 
     def __init__(self, frame, caption: str | None = None, *, numeric=None,
-                 notes: str | None = None, breakable=()):
+                 notes: str | None = None, breakable=(), html=()):
         self.frame = frame.reset_index(drop=True)
         self.caption = caption
         self.notes = notes
@@ -317,6 +320,11 @@ class Table:
         unknown = [c for c in self.breakable if c not in cells]
         if unknown:
             raise ValueError(f"breakable columns {unknown} are not columns of the table "
+                             f"({list(cells)})")
+        self.html = tuple(html)
+        unknown = [c for c in self.html if c not in cells]
+        if unknown:
+            raise ValueError(f"html columns {unknown} are not columns of the table "
                              f"({list(cells)})")
         self._cells = cells
 
@@ -336,7 +344,7 @@ class Table:
         out.append("<thead><tr>" + "".join(f"<th{klass[c]}>{escape(str(c))}</th>"
                                            for c in columns) + "</tr></thead><tbody>")
         def cell(column, text):
-            text = escape(text)
+            text = text if column in self.html else escape(text)
             if column in self.breakable:
                 text = text.replace(".", ".<wbr>").replace("_", "_<wbr>")
             return f"<td{klass[column]}>{text}</td>"

@@ -1,0 +1,226 @@
+"""The scorecard as the book shows it: one summary table, then a collapsed block per claim.
+
+Presentation only: every number and verdict comes from the scorecard (:func:`.scorecard`)
+unchanged; the machine-readable detail stays in ``results/scorecard.json`` and
+``figures/scorecard.csv`` (:mod:`.report`). The summary table is made by the project's table
+formatter (:class:`trailblazer.publish.export.Table`) and has at most eight columns whose
+cells stay short (:data:`CELL_LIMIT` characters of text); everything longer is in the claim's
+detail block, a sphinx-design dropdown (``<details class="sd-dropdown">``) that is closed
+until the reader opens it or follows the claim's link from the table.
+
+The readings are named in words: a study label such as
+``boundary_reading=cone, lip_radius=0.5`` is shown as "boundary reading cone, lip radius 0.5".
+When the register gives a claim a ``kind`` (a column the register may add), the table shows
+it; a claim whose basis is ``circular`` (our number is the note's by construction) is marked
+"calibrated".
+"""
+
+from __future__ import annotations
+
+from html import escape
+
+import pandas as pd
+
+from trailblazer.note.claims.register import GROUPS
+from trailblazer.note.claims.report import GROUP_TITLES, badge
+from trailblazer.publish.export import Table, format_number
+
+__all__ = ["CELL_LIMIT", "shorten", "reading_words", "sensitivity_summary", "kind_text",
+           "summary_frame", "summary_table", "claim_anchor", "details_html"]
+
+#: Most characters of text (markup aside) in a cell of the summary table.
+CELL_LIMIT = 120
+
+#: Bases whose value is the note's own by construction: shown as "calibrated".
+CALIBRATED_BASES = ("circular",)
+
+
+def shorten(text: str, limit: int = CELL_LIMIT) -> str:
+    """``text`` on one line, cut at a word boundary to at most ``limit`` characters with "..."."""
+    if limit < 4:
+        raise ValueError(f"limit {limit} must be 4 or more characters")
+    text = " ".join(str(text).split())
+    if len(text) <= limit:
+        return text
+    cut = text[: limit - 3].rsplit(" ", 1)[0].rstrip(",;:")
+    return (cut or text[: limit - 3]) + "..."
+
+
+def reading_words(label: str) -> str:
+    """A reading's label in words: ``a_b=c_d, e=1`` becomes ``a b c d, e 1``."""
+    parts = []
+    for part in str(label).split(", "):
+        name, sep, value = part.partition("=")
+        words = name.replace("_", " ").strip()
+        if sep:
+            words += " " + value.replace("_", " ").strip()
+        parts.append(words)
+    return ", ".join(parts)
+
+
+def _names(labels, limit: int) -> str:
+    text = "; ".join(reading_words(label) for label in labels)
+    return shorten(text, limit)
+
+
+def sensitivity_summary(row: dict, limit: int = CELL_LIMIT) -> str:
+    """Whether the verdict holds over the known readings, in at most ``limit`` characters.
+
+    Names the shorter of the two lists (the readings under which the claim holds, or those
+    under which it fails), so one exception among fifty readings reads as one name.
+    """
+    sensitivity = row.get("sensitivity") or {}
+    if not row.get("result_key"):
+        return ""
+    status = sensitivity.get("status", "not studied")
+    holds = list(sensitivity.get("holds_under", []))
+    fails = list(sensitivity.get("fails_under", []))
+    total = len(holds) + len(fails)
+    if status == "not studied" or total == 0:
+        return "not studied"
+    if status == "robust":
+        return f"same verdict under all {total} reading{'s' if total > 1 else ''}"
+    if len(fails) <= len(holds):
+        head = f"fails under {len(fails)} of {total}: "
+        names = fails
+    else:
+        head = f"holds under {len(holds)} of {total}: "
+        names = holds
+    return head + _names(names, limit - len(head))
+
+
+def kind_text(row: dict) -> str:
+    """The claim's kind from the register (when it gives one), and "calibrated" where the
+    basis makes our number the note's own."""
+    parts = [str(row["kind"]).replace("_", " ")] if row.get("kind") else []
+    if row.get("basis") in CALIBRATED_BASES and "calibrated" not in parts:
+        parts.append("calibrated")
+    return ", ".join(parts)
+
+
+def claim_anchor(claim_id: str) -> str:
+    """HTML id of a claim's detail block (``claim-c01``)."""
+    return "claim-" + str(claim_id).lower()
+
+
+def _page(row: dict) -> str:
+    page = str(row["page"])
+    return f"p. {page}" if page[:1].isdigit() else page
+
+
+def summary_frame(card: dict, group: str | None = None) -> pd.DataFrame:
+    """The summary rows as text: claim (linked to its detail block), page, quantity, note,
+    ours, verdict, kind (only when some row has one) and readings."""
+    rows = [r for r in card["claims"] if group is None or r["group"] == group]
+    with_kind = any(kind_text(r) for r in rows)
+    records = []
+    for row in rows:
+        verdict = badge(row["verdict"])
+        if row["status"] not in ("as_expected",):
+            verdict += f" <strong>{escape(row['status'])}</strong>"
+        record = {
+            "claim": f'<a href="#{claim_anchor(row["id"])}">{escape(row["id"])}</a>',
+            "page": escape(shorten(_page(row), 24)),
+            "quantity": escape(shorten(f"{row['quantity']} ({row['unit']})")),
+            "the note": escape(shorten(row["note"])),
+            "ours": escape(shorten(row["ours_display"])),
+            "verdict": verdict,
+        }
+        if with_kind:
+            record["kind"] = escape(kind_text(row))
+        record["over the readings"] = escape(sensitivity_summary(row))
+        records.append(record)
+    columns = ["claim", "page", "quantity", "the note", "ours", "verdict"]
+    columns += ["kind"] if with_kind else []
+    columns += ["over the readings"]
+    return pd.DataFrame(records, columns=columns)
+
+
+def summary_table(card: dict, group: str | None = None) -> Table:
+    """The summary as a :class:`~trailblazer.publish.export.Table` (HTML cells kept)."""
+    frame = summary_frame(card, group)
+    caption = GROUP_TITLES[group] if group is not None else "Every claim of the register"
+    return Table(frame, caption, numeric=(), html=tuple(frame.columns))
+
+
+def _value_text(value) -> str:
+    if value is None:
+        return "no value"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, (int, float)):
+        return format_number(float(f"{value:.4g}"))
+    if isinstance(value, (list, tuple)):
+        return " to ".join(_value_text(v) for v in value)
+    return str(value)
+
+
+def _item(label: str, text: str) -> str:
+    return f"<dt>{escape(label)}</dt><dd>{text}</dd>" if text else ""
+
+
+def _claim_block(row: dict) -> str:
+    readings = "".join(
+        f"<li>{escape(reading_words(r['label']))}: "
+        f"{escape(_value_text(r['value']))} "
+        f"({escape(r['outcome'].replace('_', ' '))})</li>" for r in row.get("readings", []))
+    sensitivity = row.get("sensitivity") or {}
+    study = sensitivity.get("study_readings") or []
+    if row.get("result_key"):
+        compared = (f"<code>{escape(row['result_key'])}</code>, tolerance "
+                    f"<code>{escape(row['tolerance'])}</code>"
+                    + (f": {escape(row['tolerance_argument'])}" if row["tolerance_argument"]
+                       else ""))
+    else:
+        compared = ""
+    fails = sensitivity.get("fails_under") or []
+    holds = sensitivity.get("holds_under") or []
+    over = ""
+    if row.get("result_key") and (holds or fails):
+        over = (f"holds under {len(holds)}: {escape('; '.join(map(reading_words, holds)))}"
+                if holds else "holds under none")
+        over += (f"<br>fails under {len(fails)}: {escape('; '.join(map(reading_words, fails)))}"
+                 if fails else "<br>fails under none")
+    body = "".join([
+        _item("what the note says", escape(row["statement"])),
+        _item("where", escape(f"{_page(row)} of the note; basis {row['basis']}")),
+        _item("the note", escape(row["note"])),
+        _item("ours", escape(row["ours_display"])),
+        _item("difference", escape(row["difference_display"])),
+        _item("compared", compared),
+        _item("under each reading of the register", f"<ul>{readings}</ul>" if readings else ""),
+        _item("over the study's readings",
+              over + (f" ({len(study)} studied)" if study else "")),
+        _item("verdict", badge(row["verdict"]) + escape(
+            f"; the register expects {row['expected_verdict'].replace('_', ' ')}"
+            + (f": {row['reason']}" if row["reason"] else ""))),
+        _item("detail", escape(row["detail"]) if row.get("result_key") else ""),
+        _item("shown in", f'<a href="{escape(row["link"])}">{escape(row["link"])}</a>'
+              if row.get("link") else ""),
+    ])
+    title = escape(f"{row['id']} ({_page(row)}): {shorten(row['quantity'], 90)}")
+    return (f'<details class="sd-sphinx-override sd-dropdown sd-card sd-mb-3 tb-claim" '
+            f'id="{claim_anchor(row["id"])}">'
+            f'<summary class="sd-summary-title sd-card-header">{title} '
+            f'{badge(row["verdict"])}</summary>'
+            f'<div class="sd-summary-content sd-card-body"><dl class="tb-claim-detail">'
+            f"{body}</dl></div></details>")
+
+
+def details_html(card: dict, group: str | None = None) -> str:
+    """One closed dropdown per group holding one closed dropdown per claim.
+
+    Following a claim's link from the summary table opens both (the browser opens the
+    ``<details>`` that hold a link target).
+    """
+    out = []
+    for name in GROUPS if group is None else (group,):
+        rows = [r for r in card["claims"] if r["group"] == name]
+        if not rows:
+            continue
+        out.append(f'<details class="sd-sphinx-override sd-dropdown sd-card sd-mb-3 '
+                   f'tb-claim-group"><summary class="sd-summary-title sd-card-header">'
+                   f"{escape(GROUP_TITLES[name])}: {len(rows)} claims in full</summary>"
+                   f'<div class="sd-summary-content sd-card-body">'
+                   + "".join(_claim_block(r) for r in rows) + "</div></details>")
+    return "".join(out)

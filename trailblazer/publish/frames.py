@@ -1,0 +1,119 @@
+"""Any pandas Series or DataFrame shown through the project's table formatter.
+
+A notebook that ends a cell with a bare DataFrame or Series gets pandas' own rendering: an
+index column of row numbers, snake_case headers and, for a Series, a ``dtype: object`` line.
+:func:`show_frame` shows the same data as a :class:`~trailblazer.publish.export.Table`
+instead: headers in words, a meaningful index kept as the first column (a plain 0, 1, 2 ...
+index dropped), numbers to a stated number of significant digits in the note's style
+(:func:`~trailblazer.publish.export.format_number`), and lists, tuples and mappings written
+out as text rather than as Python literals.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Mapping
+
+import numpy as np
+import pandas as pd
+
+from trailblazer.publish.export import Table, format_number
+
+__all__ = ["words", "cell_text", "frame_table", "show_frame"]
+
+#: Unit suffixes of column names written in words (``alpha_deg`` -> ``alpha, deg``).
+_UNITS = {"deg": "deg", "rad": "rad", "ft": "ft", "ft2": "ft²", "ft3": "ft³", "s": "s",
+          "percent": "%", "pct": "%", "pa": "Pa", "lbf": "lbf", "slug": "slug",
+          "slug_ft2": "slug ft²", "ft_s": "ft/s", "per_rad": "per rad", "per_deg": "per deg",
+          "per_ft": "per ft", "lb_ft2": "lb/ft²", "km": "km"}
+
+
+def words(name) -> str:
+    """A column or index name in words: ``cn_slope_change_percent`` -> ``cn slope change, %``.
+
+    A trailing unit token (``_deg``, ``_ft``, ``_percent``, ``_slug_ft2`` ...) is set off by a
+    comma; names that are not identifiers (``"note (p. 4)"``) are returned unchanged.
+    """
+    if isinstance(name, tuple):
+        return " ".join(words(part) for part in name if str(part))
+    text = str(name)
+    if " " in text or not text.replace("_", "").replace(".", "").isalnum():
+        return text
+    lower = text.lower()
+    for suffix in sorted(_UNITS, key=len, reverse=True):
+        if lower.endswith("_" + suffix) and len(lower) > len(suffix) + 1:
+            head = text[: -len(suffix) - 1].replace("_", " ").replace(".", " ")
+            return f"{head}, {_UNITS[suffix]}"
+    return text.replace("_", " ").replace(".", " ")
+
+
+def cell_text(value, digits: int = 4) -> str:
+    """One value as table text: numbers to ``digits`` significant digits, ``yes``/``no`` for
+    booleans, empty for None or NaN, a list or tuple joined by commas, a mapping as
+    ``key: value; ...``."""
+    if digits < 1:
+        raise ValueError(f"digits {digits} must be 1 or more")
+    if value is None:
+        return ""
+    if isinstance(value, (bool, np.bool_)):
+        return "yes" if value else "no"
+    if isinstance(value, numbers.Integral):
+        return format_number(int(value))
+    if isinstance(value, numbers.Real):
+        value = float(value)
+        if not math.isfinite(value):
+            return "" if math.isnan(value) else ("inf" if value > 0 else "-inf")
+        return format_number(float(f"{value:.{digits}g}"))
+    if isinstance(value, Mapping):
+        return "; ".join(f"{words(k)}: {cell_text(v, digits)}" for k, v in value.items())
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return ", ".join(cell_text(v, digits) for v in value)
+    return str(value)
+
+
+def frame_table(data, caption: str | None = None, *, digits: int = 4,
+                index: bool | None = None, notes: str | None = None) -> Table:
+    """``data`` (a DataFrame or Series) as a :class:`Table` of text cells.
+
+    Parameters
+    ----------
+    data : pandas.DataFrame or pandas.Series
+        The values. A Series becomes two columns: its index and its values.
+    caption, notes : str, optional
+        Passed to :class:`Table`.
+    digits : int
+        Significant digits of every number (the note prints three or four).
+    index : bool, optional
+        Show the index as the first column; by default only when it is not 0, 1, 2 ...
+
+    Raises
+    ------
+    ValueError
+        When ``data`` is neither a DataFrame nor a Series, or ``digits`` is below 1.
+    """
+    if isinstance(data, pd.Series):
+        name = words(data.name) if data.name is not None else "value"
+        data = data.to_frame(name=name)
+    if not isinstance(data, pd.DataFrame):
+        raise ValueError(f"data must be a pandas DataFrame or Series, got {type(data).__name__}")
+    if index is None:
+        index = not (isinstance(data.index, pd.RangeIndex) and data.index.start == 0
+                     and data.index.step == 1)
+    frame = data.reset_index() if index else data.reset_index(drop=True)
+    if index and frame.columns[0] == "index":
+        frame = frame.rename(columns={"index": ""})
+    labels = list(frame.columns[: data.index.nlevels]) if index else []
+    # row labels that are identifiers read as words too (``n_runs`` -> ``n runs``)
+    text = pd.DataFrame({words(c): [words(v) if c in labels and isinstance(v, str)
+                                    else cell_text(v, digits) for v in frame[c]]
+                         for c in frame.columns})
+    return Table(text, caption, notes=notes)
+
+
+def show_frame(data, caption: str | None = None, *, digits: int = 4,
+               index: bool | None = None, notes: str | None = None) -> None:
+    """Display :func:`frame_table` of ``data`` (returns nothing, so the cell shows only it)."""
+    from IPython.display import display
+
+    display(frame_table(data, caption, digits=digits, index=index, notes=notes))
