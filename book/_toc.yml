@@ -12,7 +12,6 @@ parts:
         sections:
           - file: notebooks/02_models_fig01_02
           - file: notebooks/03_configurations_fig03
-          - file: notebooks/05_test_conditions
       - file: theory
         sections:
           - file: notebooks/01_cpmax
@@ -37,6 +36,8 @@ parts:
     chapters:
       - file: beyond
       - file: computing
+        sections:
+          - file: notebooks/05_test_conditions
       - file: panel_method
         sections:
           - file: notebooks/07b_panel_convergence

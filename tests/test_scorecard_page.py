@@ -71,7 +71,7 @@ def test_summary_has_at_most_eight_short_columns_and_every_claim():
     long_note = "the note says " + "very " * 60 + "much"
     rows = [row("C01"), row("C02", verdict="not_reproduced", note=long_note),
             row("C12", group="consistency", verdict="consistent", basis="circular")]
-    frame = page.summary_frame(card(*rows))
+    frame = page.summary_frame(card(*rows), kinds={})
     assert len(frame.columns) <= 8
     assert list(frame["claim"].str.extract(r">(C\d+)<")[0]) == ["C01", "C02", "C12"]
     for column in frame.columns:
@@ -84,15 +84,22 @@ def test_summary_has_at_most_eight_short_columns_and_every_claim():
 
 
 def test_kind_column_appears_only_when_there_is_a_kind():
-    assert "kind" not in page.summary_frame(card(row("C01"))).columns
-    frame = page.summary_frame(card(row("C01", kind="quantitative")))
+    assert "kind" not in page.summary_frame(card(row("C01")), kinds={}).columns
+    frame = page.summary_frame(card(row("C01", kind="quantitative")), kinds={})
     assert frame.loc[0, "kind"] == "quantitative"
+    frame = page.summary_frame(card(row("C01"), row("C02")), kinds={"C02": "sign_only"})
+    assert list(frame["kind"]) == ["", "sign only"]
+
+
+def test_register_kinds_read_the_register():
+    kinds = page.register_kinds()       # empty until the register has a kind column
+    assert all(isinstance(k, str) and k for k in kinds.values())
 
 
 def test_table_is_html_with_links_to_closed_detail_blocks():
     c = card(row("C01"), row("C40", group="unreproducible", verdict="not_reproducible",
                              result_key=""))
-    html = page.summary_table(c, "checked").to_html()
+    html = page.summary_table(c, "checked", kinds={}).to_html()
     assert 'href="#claim-c01"' in html and "C40" not in html
     details = page.details_html(c)
     assert details.count("<details") == 4               # two groups, two claims

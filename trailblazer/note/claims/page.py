@@ -25,7 +25,8 @@ from trailblazer.note.claims.register import GROUPS
 from trailblazer.note.claims.report import GROUP_TITLES, badge
 from trailblazer.publish.export import Table, format_number
 
-__all__ = ["CELL_LIMIT", "shorten", "reading_words", "sensitivity_summary", "kind_text",
+__all__ = ["CELL_LIMIT", "shorten", "reading_words", "sensitivity_summary", "register_kinds",
+           "kind_text",
            "summary_frame", "summary_table", "claim_anchor", "details_html"]
 
 #: Most characters of text (markup aside) in a cell of the summary table.
@@ -89,10 +90,19 @@ def sensitivity_summary(row: dict, limit: int = CELL_LIMIT) -> str:
     return head + _names(names, limit - len(head))
 
 
-def kind_text(row: dict) -> str:
-    """The claim's kind from the register (when it gives one), and "calibrated" where the
-    basis makes our number the note's own."""
-    parts = [str(row["kind"]).replace("_", " ")] if row.get("kind") else []
+def register_kinds() -> dict[str, str]:
+    """Claim id -> its ``kind`` in the register, for registers that have the column (empty
+    otherwise)."""
+    from trailblazer.note.claims.register import load_claims
+
+    return {c.id: str(c.kind) for c in load_claims() if getattr(c, "kind", "")}
+
+
+def kind_text(row: dict, kind: str = "") -> str:
+    """The claim's kind (the row's ``kind``, else ``kind`` from the register), and
+    "calibrated" where the basis makes our number the note's own."""
+    kind = row.get("kind") or kind
+    parts = [str(kind).replace("_", " ")] if kind else []
     if row.get("basis") in CALIBRATED_BASES and "calibrated" not in parts:
         parts.append("calibrated")
     return ", ".join(parts)
@@ -108,11 +118,16 @@ def _page(row: dict) -> str:
     return f"p. {page}" if page[:1].isdigit() else page
 
 
-def summary_frame(card: dict, group: str | None = None) -> pd.DataFrame:
+def summary_frame(card: dict, group: str | None = None,
+                  kinds: dict[str, str] | None = None) -> pd.DataFrame:
     """The summary rows as text: claim (linked to its detail block), page, quantity, note,
-    ours, verdict, kind (only when some row has one) and readings."""
+    ours, verdict, kind (only when some row has one) and readings.
+
+    ``kinds`` maps claim ids to their kind; by default the register's (:func:`register_kinds`).
+    """
     rows = [r for r in card["claims"] if group is None or r["group"] == group]
-    with_kind = any(kind_text(r) for r in rows)
+    kinds = register_kinds() if kinds is None else kinds
+    with_kind = any(kind_text(r, kinds.get(r["id"], "")) for r in rows)
     records = []
     for row in rows:
         verdict = badge(row["verdict"])
@@ -127,7 +142,7 @@ def summary_frame(card: dict, group: str | None = None) -> pd.DataFrame:
             "verdict": verdict,
         }
         if with_kind:
-            record["kind"] = escape(kind_text(row))
+            record["kind"] = escape(kind_text(row, kinds.get(row["id"], "")))
         record["over the readings"] = escape(sensitivity_summary(row))
         records.append(record)
     columns = ["claim", "page", "quantity", "the note", "ours", "verdict"]
@@ -136,10 +151,11 @@ def summary_frame(card: dict, group: str | None = None) -> pd.DataFrame:
     return pd.DataFrame(records, columns=columns)
 
 
-def summary_table(card: dict, group: str | None = None) -> Table:
-    """The summary as a :class:`~trailblazer.publish.export.Table` (HTML cells kept)."""
-    frame = summary_frame(card, group)
-    caption = GROUP_TITLES[group] if group is not None else "Every claim of the register"
+def summary_table(card: dict, group: str | None = None, caption: str | None = None,
+                  kinds: dict[str, str] | None = None) -> Table:
+    """The summary as a :class:`~trailblazer.publish.export.Table` (HTML cells kept); no
+    caption unless given (the page's heading names the group)."""
+    frame = summary_frame(card, group, kinds)
     return Table(frame, caption, numeric=(), html=tuple(frame.columns))
 
 
