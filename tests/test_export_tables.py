@@ -82,3 +82,4 @@ def test_figure_labels_of_the_captions():
     assert label("fig05") == "Fig. 5"
     assert label("fig04a") == "Fig. 4(a)"
     assert label("cpmax") == "cpmax"
+    assert label("table1") == "Table I"

@@ -115,3 +115,39 @@ def test_pdf_text_is_searchable(book_pdf):
     for phrase in ("Newtonian", "Table I. Computer input data", "31.60", "Apparatus and tests",
                    "References", "Fisher"):
         assert phrase in text, f"{phrase!r} not found in the PDF's text"
+
+
+def page_images(page) -> int:
+    """Number of image XObjects a page draws (also inside its form XObjects)."""
+    count = 0
+
+    def walk(resources):
+        nonlocal count
+        xobjects = (resources or {}).get("/XObject")
+        if not xobjects:
+            return
+        for obj in xobjects.get_object().values():
+            obj = obj.get_object()
+            if obj.get("/Subtype") == "/Image":
+                count += 1
+            elif obj.get("/Subtype") == "/Form":
+                walk(obj.get("/Resources"))
+
+    walk(page.get("/Resources"))
+    return count
+
+
+#: The start of a figure caption of the note's figures as the book prints them.
+CAPTION = re.compile(r"(?m)^(?:Fig\.|Figure) (\d{1,2})(?:\([a-c]\))?\. ")
+
+
+def test_every_note_figure_caption_shares_its_page_with_an_image(book_pdf):
+    """A caption is never alone on a sheet: the page that holds "Fig. 5." (or "Figure 5.")
+    at the start of a line also draws an image, the figure it belongs to."""
+    alone = []
+    for number, page in enumerate(book_pdf.pages, start=1):
+        text = page.extract_text() or ""
+        for match in CAPTION.finditer(text):
+            if page_images(page) == 0:
+                alone.append(f"p. {number}: {text[match.start():match.start() + 60]!r}")
+    assert not alone, "captions printed on a page without their figure:\n" + "\n".join(alone)

@@ -20,7 +20,10 @@ _NOTE_FIGURE = re.compile(r"^fig(?P<number>\d\d)(?P<panel>[a-z]?)$")
 
 
 def figure_label(figure_id: str) -> str:
-    """``fig05`` -> ``Fig. 5``, ``fig04a`` -> ``Fig. 4(a)``; other ids unchanged."""
+    """``fig05`` -> ``Fig. 5``, ``fig04a`` -> ``Fig. 4(a)``, ``table1`` -> ``Table I``; other
+    ids unchanged."""
+    if figure_id == "table1":
+        return "Table I"
     match = _NOTE_FIGURE.match(figure_id)
     if not match:
         return figure_id
