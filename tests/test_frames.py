@@ -24,6 +24,11 @@ def test_cells_are_text_not_literals():
     assert cell_text(np.float64(0.123456789), digits=2) == "0.12"
     assert cell_text((1.0, 2.5)) == "1, 2.5"
     assert cell_text({"max_q": 5227.0}) == "max q: 5227"
+    assert cell_text(2.6871e-12) == "2.687\u00a0\u00d7\u00a010\u207b\u00b9\u00b2"
+    assert cell_text(-5.0e-13, digits=3) == "-5\u00a0\u00d7\u00a010\u207b\u00b9\u00b3"
+    assert cell_text(0.0) == "0"
+    assert cell_text("tangent_wedge") == "tangent wedge"
+    assert cell_text("data/table1.csv") == "data/table1.csv"
     assert cell_text(True) == "yes" and cell_text(None) == "" and cell_text(float("nan")) == ""
     with pytest.raises(ValueError, match="digits 0"):
         cell_text(1.0, digits=0)

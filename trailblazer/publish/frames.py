@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import re
 from collections.abc import Mapping
 
 import numpy as np
@@ -27,6 +28,17 @@ _UNITS = {"deg": "deg", "rad": "rad", "ft": "ft", "ft2": "ft²", "ft3": "ft³", 
           "percent": "%", "pct": "%", "pa": "Pa", "lbf": "lbf", "slug": "slug",
           "slug_ft2": "slug ft²", "ft_s": "ft/s", "per_rad": "per rad", "per_deg": "per deg",
           "per_ft": "per ft", "lb_ft2": "lb/ft²", "km": "km"}
+
+
+_SUPERSCRIPT = str.maketrans("-0123456789", "\u207b\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076"
+                             "\u2077\u2078\u2079")
+_IDENTIFIER = re.compile(r"^[a-z][a-z0-9]*(?:_[a-z0-9]+)+$")
+
+
+def _power_of_ten(value: float, digits: int) -> str:
+    mantissa, exponent = f"{value:.{digits - 1}e}".split("e")
+    mantissa = mantissa.rstrip("0").rstrip(".") if "." in mantissa else mantissa
+    return f"{mantissa}\u00a0\u00d7\u00a010{str(int(exponent)).translate(_SUPERSCRIPT)}"
 
 
 def words(name) -> str:
@@ -49,9 +61,10 @@ def words(name) -> str:
 
 
 def cell_text(value, digits: int = 4) -> str:
-    """One value as table text: numbers to ``digits`` significant digits, ``yes``/``no`` for
-    booleans, empty for None or NaN, a list or tuple joined by commas, a mapping as
-    ``key: value; ...``."""
+    """One value as table text: numbers to ``digits`` significant digits (below 1e-4 or from
+    1e12 on as a power of ten, ``2.687 × 10⁻¹²``), ``yes``/``no`` for booleans, empty for
+    None or NaN, a list or tuple joined by commas, a mapping as ``key: value; ...``, a
+    snake_case identifier in words."""
     if digits < 1:
         raise ValueError(f"digits {digits} must be 1 or more")
     if value is None:
@@ -64,12 +77,15 @@ def cell_text(value, digits: int = 4) -> str:
         value = float(value)
         if not math.isfinite(value):
             return "" if math.isnan(value) else ("inf" if value > 0 else "-inf")
+        if value != 0.0 and not 1e-4 <= abs(value) < 1e12:
+            return _power_of_ten(value, digits)      # 2.687 x 10^-12, not 0.000000000002687
         return format_number(float(f"{value:.{digits}g}"))
     if isinstance(value, Mapping):
         return "; ".join(f"{words(k)}: {cell_text(v, digits)}" for k, v in value.items())
     if isinstance(value, (list, tuple, np.ndarray)):
         return ", ".join(cell_text(v, digits) for v in value)
-    return str(value)
+    text = str(value)
+    return words(text) if _IDENTIFIER.match(text) else text   # tangent_wedge -> tangent wedge
 
 
 def frame_table(data, caption: str | None = None, *, digits: int = 4,
