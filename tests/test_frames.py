@@ -14,6 +14,7 @@ def test_names_become_words_with_their_unit():
     assert words("cn_slope_change_percent") == "cn slope change, %"
     assert words("roll_inertia_slug_ft2") == "roll inertia, slug ft²"
     assert words("alpha_deg") == "alpha, deg"
+    assert words("roll_rate_rad_s") == "roll rate, rad/s"
     assert words("note (p. 4)") == "note (p. 4)"
     assert words(("model1", "damped")) == "model1 damped"
 
