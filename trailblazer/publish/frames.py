@@ -26,7 +26,8 @@ __all__ = ["words", "cell_text", "frame_table", "show_frame"]
 #: Unit suffixes of column names written in words (``alpha_deg`` -> ``alpha, deg``).
 _UNITS = {"deg": "deg", "rad": "rad", "ft": "ft", "ft2": "ft²", "ft3": "ft³", "s": "s",
           "percent": "%", "pct": "%", "pa": "Pa", "lbf": "lbf", "slug": "slug",
-          "slug_ft2": "slug ft²", "ft_s": "ft/s", "rad_s": "rad/s", "deg_s": "deg/s", "per_rad": "per rad", "per_deg": "per deg",
+          "slug_ft2": "slug ft²", "ft_s": "ft/s", "rad_s": "rad/s", "deg_s": "deg/s",
+          "per_rad": "per rad", "per_deg": "per deg",
           "per_ft": "per ft", "lb_ft2": "lb/ft²", "km": "km"}
 
 
