@@ -2,6 +2,7 @@
 
     python3 tasks.py book [--fast]   build the HTML book (build/html/index.html)
     python3 tasks.py test            lint, check the import layers and run every test (CI)
+    python3 tasks.py test --fast     the same without the book builds, browser and long runs
     python3 tasks.py pdf [--fast]    the whole book as one PDF (build/trailblazer.pdf)
     python3 tasks.py lab             JupyterLab on notebooks/, to run and change them live
 
@@ -134,6 +135,10 @@ def lab(argv: list[str]) -> int:
     return _run([*command, *argv], env=dict(os.environ, **KERNEL_ENV))
 
 
+#: The tests of ``tasks.py test --fast`` (pytest markers registered in pyproject.toml).
+FAST_LANE = "not build and not browser and not slow"
+
+
 def main(argv: list[str]) -> int:
     if not argv or argv[0] not in ("book", "test", "pdf", "lab"):
         print(__doc__)
@@ -153,8 +158,14 @@ def main(argv: list[str]) -> int:
     status = _run([str(VENV / "bin" / "lint-imports")])
     if status != 0:
         return status
+    rest = argv[1:]
+    if "--fast" in rest:
+        # the inner loop: no book build, no browser, no long integration (markers applied
+        # in tests/conftest.py); CI runs `tasks.py test` without it, i.e. every test
+        rest = [a for a in rest if a != "--fast"]
+        return _run([env_python, "-m", "pytest", "-q", "-ra", "-m", FAST_LANE, *rest])
     ensure_chromium()
-    return _run([env_python, "-m", "pytest", "-q", "-ra", *argv[1:]])
+    return _run([env_python, "-m", "pytest", "-q", "-ra", *rest])
 
 
 if __name__ == "__main__":

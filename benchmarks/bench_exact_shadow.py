@@ -97,7 +97,7 @@ def compare_decisions(n_phi=128, n_cells=8):
             segments = list(bodies.configuration(m, c).segments())
             corners = np.array([s.start for s in segments] + [s.end for s in segments])
             eps = 1e-9 * float(np.ptp(corners, axis=0).max())
-            outline = exact_rays._Outline([exact_rays._Surface(s) for s in segments], eps)
+            outline = exact_rays.SurfaceSet([exact_rays.RevolvedSurface(s) for s in segments], eps)
             t = ((np.arange(n_cells)[:, None] + 0.5 * (1.0 + exact_shadow._GAUSS_X))
                  / n_cells).ravel()
             for surf in outline:
@@ -114,18 +114,18 @@ def compare_decisions(n_phi=128, n_cells=8):
                 # the ring-sample kernel: facing test and rays of every (ring, azimuth)
                 x, r, nx, nr = (v[ring[::n_phi]] for v in surf.station(t))
                 ca, sa = -dx[::n_phi], -dz[::n_phi]
-                lit, ray, on, hz, hx = exact_rays._sample_kernel(
+                lit, ray, on, hz, hx = exact_rays.sample_ring_kernel(
                     x, r, nx, nr, ca, sa, np.sin(grid), np.cos(grid), eps, outline.table,
                     outline.n_sphere)
                 ri, rj = np.divmod(ray, n_phi)
-                hit = exact_rays._sphere_hits(outline, r[ri] * np.cos(grid)[rj], ray, on, hz,
+                hit = exact_rays.sphere_hits(outline, r[ri] * np.cos(grid)[rj], ray, on, hz,
                                                 hx)
                 lit.reshape(-1)[hit] = False
                 facing = -(nx[:, None] * ca[:, None]
                            + nr[:, None] * np.sin(grid)[None, :] * sa[:, None]) > 0.0
                 n_differ += int(np.sum(lit.ravel() != (facing.ravel() & ~old)))
                 # the bisection's point kernel: the same points one by one
-                point = exact_rays._lit(outline, *(v.repeat(n_phi) for v in (x, r, nx, nr)),
+                point = exact_rays.lit_points(outline, *(v.repeat(n_phi) for v in (x, r, nx, nr)),
                                           grid[j], -dx, -dz, eps)
                 n_differ += int(np.sum(point != (facing.ravel() & ~old)))
     return n_rays, n_hidden, n_differ

@@ -5,12 +5,12 @@ Plain script (no asserts on time)::
     python benchmarks/bench_panel.py [n_around n_along] [--jobs N] [--no-embree]
 
 Goal (project issue 15): the converged sweep, all six configurations at 181 angles on the
-mesh of Figs. 5-8 (``trailblazer.mesh.PANEL_MESH``, within 0.5 % / 0.005 of the exact
+mesh of Figs. 5-8 (``trailblazer.geometry.mesh.PANEL_MESH``, within 0.5 % / 0.005 of the exact
 shadow, tests/test_panel.py), in at most 60 s on two cores, in air; helium is timed too.
 The configurations are spread over ``--jobs`` processes (default 2); the wall time is the
 figure of merit.
 
-It then measures the project's ray caster (``trailblazer.raycast.ParallelRays``, NumPy,
+It then measures the project's ray caster (``trailblazer.geometry.raycast.ParallelRays``, NumPy,
 double precision) side by side with trimesh's Embree binding (``trimesh.ray.ray_pyembree``
 over ``embreex``, Intel Embree, single precision) on the same meshes and the same rays (the
 vertex rays of every facing, non-exposed face at every angle), reports the time ratio and
@@ -124,7 +124,7 @@ def caster_comparison(n_around, n_along):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("mesh", nargs="*", type=int, default=list(PANEL_MESH),
-                        help="n_around n_along (default: trailblazer.mesh.PANEL_MESH)")
+                        help="n_around n_along (default: trailblazer.geometry.mesh.PANEL_MESH)")
     parser.add_argument("--jobs", type=int, default=2, help="processes for the sweep")
     parser.add_argument("--no-embree", action="store_true", help="skip the Embree comparison")
     args = parser.parse_args()

@@ -24,7 +24,7 @@ import time
 
 import numpy as np
 
-from trailblazer.aero.faces import _sin_delta
+from trailblazer.aero.faces import sin_delta
 from trailblazer.aero.panel import face_geometry, flow_direction
 from trailblazer.geometry import raycast
 from trailblazer.geometry.mesh import PANEL_MESH
@@ -138,7 +138,7 @@ class NumpyRays(raycast.ParallelRays):
 def _rays(geometry):
     """The (direction, points, self faces) of the vertex and centroid rays at every angle."""
     v_hat = flow_direction(ALPHA)
-    facing = _sin_delta(geometry, v_hat) > 0.0
+    facing = sin_delta(geometry, v_hat) > 0.0
     for k in range(len(ALPHA)):
         idx = np.nonzero(facing[k] & ~geometry.exposed)[0]
         used = np.unique(geometry.faces[idx])

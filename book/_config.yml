@@ -30,7 +30,9 @@ latex:
 sphinx:
   # Offline: MathJax from a local copy, no widget JavaScript from a CDN; unique_scripts works
   # around Sphinx 7.4 writing one late inline script twice (a console error on every page).
-  extra_extensions: ["sphinx-mathjax-offline"]
+  # autodoc + napoleon: the API reference pages (book/api/) from the numpydoc docstrings;
+  # the build's -n makes every :func:/:mod: reference in them resolve or fail.
+  extra_extensions: ["sphinx-mathjax-offline", "sphinx.ext.autodoc", "sphinx.ext.napoleon"]
   local_extensions:
     unique_scripts: _ext
     figure_captions: _ext
@@ -46,6 +48,18 @@ sphinx:
     html_show_copyright: false
     numfig: false  # the captions carry the note's own figure numbers
     html_css_files: ["trailblazer.css"]
+    # API pages: signatures without type hints (the docstrings give types and units);
+    # numpydoc types as text ("array_like, shape (k, m)" is prose, not a class to link);
+    # "Attributes" as fields (no second description of a dataclass field). Every reference
+    # to a trailblazer name must resolve; other class names in types are not checked.
+    autodoc_typehints: "none"
+    autodoc_member_order: "bysource"
+    napoleon_numpy_docstring: true
+    napoleon_google_docstring: false
+    napoleon_use_param: false
+    napoleon_use_rtype: false
+    napoleon_use_ivar: true
+    nitpick_ignore_regex: [["py:class", "(?!trailblazer[.]).*"]]
     # The whole theme-options mapping: jupyter-book's html: keys above do not reach the theme
     # once this mapping is given, so the download button and the footer are set here.
     html_theme_options:

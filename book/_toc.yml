@@ -42,3 +42,17 @@ parts:
           - file: notebooks/11_reconstruction
       - file: notebooks/99_scorecard
       - file: notebooks/09_explorer
+  - caption: API reference
+    chapters:
+      - file: api/index
+        sections:
+          - file: api/core
+          - file: api/flow
+          - file: api/geometry
+          - file: api/atmosphere
+          - file: api/aero
+          - file: api/motion
+          - file: api/note
+          - file: api/claims
+          - file: api/study
+          - file: api/publish

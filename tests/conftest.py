@@ -36,3 +36,29 @@ def fast_build(tmp_path_factory) -> Path:
     if result.returncode != 0:
         pytest.fail(f"fast build failed:\n{result.stderr[-6000:]}")
     return build_dir
+
+
+# --- the fast lane (``python3 tasks.py test --fast``: ``-m "not build and not browser and not
+# slow"``); markers registered in pyproject.toml. CI (``tasks.py test``) runs every test.
+
+#: Modules whose tests run ``python -m trailblazer build`` themselves (not only through the
+#: session's ``fast_build``).
+BUILD_MODULES = {"test_pipeline", "test_build_faults", "test_notebooks"}
+#: Modules that drive headless Chromium (and build the book first).
+BROWSER_MODULES = {"test_browser", "test_pdf"}
+#: Modules whose fixtures integrate whole reentries or sweep fine meshes (tens of seconds).
+SLOW_MODULES = {"test_motion_reentry", "test_motion_kernels", "test_motion_nesc",
+                "test_motion_nesc_spheres", "test_study_batch"}
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark each test ``build``, ``browser`` or ``slow`` by its module and fixtures."""
+    for item in items:
+        module = item.path.stem
+        if module in BROWSER_MODULES:
+            item.add_marker(pytest.mark.browser)
+        if module in BUILD_MODULES or module in BROWSER_MODULES or (
+                "fast_build" in getattr(item, "fixturenames", ())):
+            item.add_marker(pytest.mark.build)
+        if module in SLOW_MODULES:
+            item.add_marker(pytest.mark.slow)

@@ -1,6 +1,6 @@
-"""The library API under the reliability review's bad inputs (area A, A01-A66).
+"""The library API under bad inputs: strings, NaN, out-of-range and empty arguments.
 
-Each case is the review's call (module paths of the current layout) and either the error
+Each case (labelled A01-A66) is a call of a public function and either the error
 it must raise with the words its message must hold (the argument, the allowed range and
 the value), or, for inputs that are valid, a value checked against something independent.
 """
@@ -141,7 +141,7 @@ ERRORS = {
 
 
 @pytest.mark.parametrize("case", sorted(ERRORS))
-def test_review_api_errors_name_argument_range_and_value(case):
+def test_api_errors_name_argument_range_and_value(case):
     call, words = ERRORS[case]
     with pytest.raises(ValueError) as info:
         call()
@@ -155,19 +155,19 @@ def _cp_max_limit(gamma):
         2.0 * gamma / (gamma + 1.0))
 
 
-def test_review_a06_string_mach_is_the_number():
+def test_string_mach_is_the_number():
     assert gd.cp_max("6.8") == gd.cp_max(6.8)
 
 
 @pytest.mark.parametrize("mach", [1e160, 1e200, 1e300])
-def test_review_a07_huge_mach_gives_the_limit_not_nan(mach):
+def test_huge_mach_gives_the_limit_not_nan(mach):
     with np.errstate(all="raise"):  # no overflow warning either
         value = gd.cp_max(mach)
     assert value == pytest.approx(_cp_max_limit(1.4), rel=1e-14)
     assert gd.cp_max([6.8, mach])[1] == pytest.approx(_cp_max_limit(1.4), rel=1e-14)
 
 
-def test_review_a24_pressure_ratio_above_one_is_valid():
+def test_shoulder_expansion_to_half_the_pressure_turns_the_flow():
     # (A24 tried the deleted gasdynamics.expansion_turn_angle; its replacement:) expanding the
     # shoulder gas to half its pressure turns the flow by a finite positive angle.
     state = bf.sharp_cone_shoulder_state(6.8, 0.157)
@@ -175,7 +175,7 @@ def test_review_a24_pressure_ratio_above_one_is_valid():
     assert math.isfinite(nu) and nu > 0.0
 
 
-def test_review_a42_string_dimension_is_stored_as_the_checked_float():
+def test_string_dimension_is_stored_as_the_checked_float():
     body = shapes.SphereCone(9, "0.5", 1)
     assert body.bluntness == 0.5 and isinstance(body.bluntness, float)
     assert body.nose_radius == 0.25  # (review: TypeError here)
@@ -183,7 +183,7 @@ def test_review_a42_string_dimension_is_stored_as_the_checked_float():
         shapes.SphereCone(9, [0.5, 0.6], 1)
 
 
-def test_review_a63_empty_alpha_gives_empty_coefficients():
+def test_empty_alpha_gives_empty_coefficients():
     result = _body_alone(alpha_deg=np.array([]))
     assert result.CN.shape == (0,) and result.CA.shape == (0,) and result.Cm.shape == (0,)
 

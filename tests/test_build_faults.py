@@ -236,7 +236,7 @@ P_CASES = {
 
 
 @pytest.mark.parametrize("case", sorted(P_CASES))
-def test_review_notebook_parameters(mini, case):
+def test_bad_notebook_parameters_are_refused_before_running(mini, case):
     args, code, words = P_CASES[case]
     result = run(mini["build"], "--only", "01", "--no-book", *args,
                  notebook_dir=mini["notebooks"], fast=False)
@@ -252,7 +252,7 @@ def test_review_notebook_parameters(mini, case):
         assert cell.source.startswith(f"fast = {fast}")
 
 
-def test_review_p05_p06_flowfield_mach(tmp_path):
+def test_flowfield_mach_is_not_a_parameter(tmp_path):
     # The review passed a string and a subsonic Mach number to notebook 06's `mach`. The Mach
     # number of Fig. 4 is now a fact of the note read from data/ (not a knob), so both are
     # refused before anything runs, naming the parameters the notebooks do declare.
@@ -268,7 +268,7 @@ def test_review_p05_p06_flowfield_mach(tmp_path):
         assert "running" not in result.stderr  # refused before anything ran
 
 
-def test_review_p07_book_shows_the_parameters_a_notebook_ran_with(fast_build):
+def test_book_shows_the_parameters_a_notebook_ran_with(fast_build):
     executed = nbformat.read(fast_build / "notebooks" / "01_cpmax.ipynb", 4)
     cell = next(c for c in executed.cells if "parameters" in c.metadata.get("tags", []))
     assert cell.source.startswith("fast = True  # set by the build (notebook default: False)")
@@ -306,7 +306,7 @@ def _kernels_running(process: psutil.Process, count: int, timeout=90.0):
 
 
 @pytest.mark.parametrize("how", ["SIGTERM to the build", "SIGINT to its process group"])
-def test_review_signals_end_workers_and_kernels(tmp_path, how):
+def test_signals_end_workers_and_kernels(tmp_path, how):
     notebooks = sleep_notebooks(tmp_path / "notebooks")
     build = tmp_path / "build"
     command = [sys.executable, "-m", "trailblazer", "build", "--no-book", "--build-dir",
@@ -374,7 +374,7 @@ def test_no_keyboard_interrupt_line_in_a_parallel_build(fast_build):
 
 # --- D23: a corrupted data file fails the build by file, line and column ---------------------
 
-def test_review_d23_corrupt_data_fails_the_build_naming_file_line_column(tmp_path):
+def test_corrupt_data_fails_the_build_naming_file_line_column(tmp_path):
     project = tmp_path / "project"
     shutil.copytree(ROOT / "trailblazer", project / "trailblazer",
                     ignore=shutil.ignore_patterns("__pycache__"))

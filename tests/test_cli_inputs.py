@@ -71,7 +71,7 @@ C_CASES = {
 
 
 @pytest.mark.parametrize("case", sorted(C_CASES))
-def test_review_cli_flags(case, paths, capsys):
+def test_bad_command_line_paths_exit_with_the_reason(case, paths, capsys):
     argv, code, words = C_CASES[case]
     argv = [a.format(**paths) for a in argv]
     got, out, err = run_cli(argv, capsys)
@@ -107,7 +107,7 @@ R_CASES = {
 
 
 @pytest.mark.parametrize("case", sorted(R_CASES))
-def test_review_claims_register_corruption(case, tmp_path):
+def test_corrupt_claims_register_names_file_line_and_column(case, tmp_path):
     edit, words = R_CASES[case]
     path = tmp_path / "claims.csv"
     text = edit(REGISTER)
@@ -122,7 +122,7 @@ def test_review_claims_register_corruption(case, tmp_path):
         assert word in str(info.value), f"{case}: {word!r} not in {str(info.value)!r}"
 
 
-def test_review_r03_misspelt_result_file_is_named(fast_build, tmp_path, capsys):
+def test_misspelt_result_file_is_named(fast_build, tmp_path, capsys):
     build = tmp_path / "build"
     register = tmp_path / "claims.csv"
     register.write_text(REGISTER.replace("05_test_conditions:air.reynolds_per_ft",

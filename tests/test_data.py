@@ -240,7 +240,7 @@ def _probe():
 
 
 @pytest.mark.parametrize("case", sorted(D_CASES))
-def test_review_data_file_corruption(corrupt_models, case):
+def test_corrupt_models_file_is_refused_naming_the_cell(corrupt_models, case):
     words = D_CASES[case]
     corrupt_models(None)
     clean = _probe()

@@ -1,4 +1,4 @@
-"""Tests of trailblazer.digitised: the documented format, validation and the table layout.
+"""Tests of trailblazer.note.digitised: the documented format, validation and the table layout.
 
 The points written here are synthetic test fixtures (values chosen by the test), not
 measurements; the project ships no digitised points.

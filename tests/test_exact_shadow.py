@@ -1,7 +1,7 @@
 """Tests of the exact-shadow reference integrator (trailblazer.aero.exact_shadow).
 
 It is the oracle of the afterbody panel results, so it is checked against things that do not
-involve it: the exact body-alone theory (trailblazer.newtonian, a different integration of
+involve it: the exact body-alone theory (trailblazer.aero.newtonian, a different integration of
 the same surface), a cylinder behind a disc integrated here by hand, the base-first axial
 force added up from projected areas, and the straight-line shadow boundary of the lip.
 """
@@ -25,7 +25,7 @@ AIR = PressureLaw.note(6.8, 1.4)
 @pytest.mark.parametrize("model", ["model1", "model2"])
 def test_body_alone_equals_exact_theory(model):
     # Convex body: no ray meets the body, so the integral must equal the closed-form rings of
-    # trailblazer.newtonian (Gauss in arc length there, adaptive here).
+    # trailblazer.aero.newtonian (Gauss in arc length there, adaptive here).
     b = body(model)
     xm = moment_center_x(model)
     alpha = np.array([0.0, 5.0, 9.0, 20.0, 45.0, 76.7, 90.0, 120.0, 150.0, 171.0, 180.0])
@@ -170,11 +170,11 @@ def test_compiled_quadratic_roots_by_hand():
 def test_ray_hits_of_a_hemisphere_and_disc_by_hand():
     # Outline: the quarter arc about (1, 0) of radius 1 from the nose (0, 0) to (1, 1), then
     # the flat disc x = 1 back to the axis: a hemisphere, flat face aft. Rays decided by hand.
-    from trailblazer.aero.exact_rays import _hidden, _Outline, _Surface
+    from trailblazer.aero.exact_rays import RevolvedSurface, SurfaceSet, _hidden
 
     segments = [Segment("arc", (0.0, 0.0), (1.0, 1.0), "modified", "nose", center=(1.0, 0.0)),
                 Segment("line", (1.0, 1.0), (1.0, 0.0), "modified", "base")]
-    outline = _Outline([_Surface(s) for s in segments], 1e-9)
+    outline = SurfaceSet([RevolvedSurface(s) for s in segments], 1e-9)
     rays = [  # origin (x, y, z), direction (dx, dz), hidden
         ((3.0, 0.5, 0.0), (-1.0, 0.0), True),    # meets the disc at radius 0.5
         ((3.0, 0.5, 0.0), (1.0, 0.0), False),    # leaves the body behind

@@ -3,9 +3,13 @@
 - the import-linter contracts of ``pyproject.toml`` hold (layers; general physics and the
   engine never import ``note`` or ``publish``; ``motion`` imports neither ``aero`` nor
   ``geometry``);
-- the note's Mach numbers (6.8, 21.2) and physical boundary angle (19.8 deg) appear as code
-  literals nowhere in ``trailblazer/`` outside the data loaders, nor in notebook code cells:
-  they come from ``data/`` with their provenance;
+- no fact of the note in ``data/`` (every number of its value files and the stated numbers of
+  the claims register that is not a round number, :func:`_is_signature`) is typed as a code
+  literal or quoted in a string (captions included) in ``trailblazer/`` outside the data
+  loaders, nor in notebook code cells, apart from the occurrences still listed in
+  ``STILL_TYPED``: they come from ``data/`` with their provenance;
+- every third-party import of the package is declared in ``pyproject.toml``, and
+  DEVELOPING.md names every module;
 - importing every module of the package opens no file in ``data/``;
 - the committed Trailblazer scenario files equal what their generator writes.
 """
@@ -13,16 +17,21 @@
 from __future__ import annotations
 
 import ast
+import csv
+import io
 import json
+import math
+import re
+import shutil
 import subprocess
 import sys
+from decimal import Decimal
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGE = ROOT / "trailblazer"
-NOTE_FACTS = (6.8, 21.2, 19.8)
 LOADERS = {PACKAGE / "note" / "data.py", PACKAGE / "note" / "conditions.py"}
 
 
@@ -39,8 +48,70 @@ def test_import_contracts_hold():
     assert "3 kept, 0 broken" in result.stdout
 
 
-def _literal_facts(tree: ast.AST) -> list[tuple[int, object]]:
+#: The note's facts: the value files of what the note prints, and the stated numbers of the
+#: claims register (columns read as raw text here, independently of the package's loaders).
+FACT_FILES = {"test_conditions.csv": ("value",), "note_statements.csv": ("value",),
+              "models.csv": ("value",), "table1.csv": ("value",),
+              "figure_callouts.csv": ("value",), "fig4_panels.csv": ("alpha_deg",),
+              "claims.csv": ("note_value", "note_low", "note_high")}
+
+#: Values of data/ that are not a signature of the note although a file holds them, and why.
+NOT_SIGNATURES = {
+    1.4: "the ratio of specific heats of air, a physical constant: the default gamma of the "
+         "perfect-gas functions in flow/ and aero/",
+}
+
+
+def _data_rows(name: str) -> list[dict]:
+    text = (ROOT / "data" / name).read_text(encoding="utf-8")
+    lines = [line for line in text.splitlines() if not line.startswith("#")]
+    return list(csv.DictReader(io.StringIO("\n".join(lines))))
+
+
+def _is_signature(value: float) -> bool:
+    """A number that would hardly be typed for another reason: not an integer up to 30, not a
+    multiple of 5 up to 360 (angles of a plot grid), not a number of one significant digit
+    (0.05, 0.2, 100 000), and not in :data:`NOT_SIGNATURES`."""
+    if value in NOT_SIGNATURES:
+        return False
+    if value == int(value) and (abs(value) <= 30 or (value % 5 == 0 and abs(value) <= 360)):
+        return False
+    return len(Decimal(repr(value)).normalize().as_tuple().digits) > 1
+
+
+def note_facts() -> dict[float, list[str]]:
+    """Every signature number of the note's facts in data/ -> the file:key rows holding it."""
+    facts: dict[float, list[str]] = {}
+    for name, columns in FACT_FILES.items():
+        for row in _data_rows(name):
+            for column in columns:
+                try:
+                    value = float(row[column])
+                except (TypeError, ValueError):
+                    continue
+                if math.isfinite(value) and _is_signature(value):
+                    label = row.get("key") or row.get("id") or row.get("model", "")
+                    facts.setdefault(value, []).append(f"{name}:{label}.{column}")
+    return facts
+
+
+NOTE_FACTS = note_facts()
+
+
+def _quotes(text: str, fact: float) -> bool:
+    """True if ``text`` quotes ``fact`` as a number (not inside a longer number or a name)."""
+    token = f"{fact:g}"
+    for match in re.finditer(re.escape(token), text):
+        before = text[match.start() - 1] if match.start() else " "
+        after = text[match.end()] if match.end() < len(text) else " "
+        if not (before.isalnum() or before in "._") and not (after.isalnum() or after == "_"):
+            return True
+    return False
+
+
+def _literal_facts(tree: ast.AST, facts=None) -> list[tuple[int, object]]:
     """Numeric constants equal to a fact of the note, and strings quoting one as a number."""
+    facts = NOTE_FACTS if facts is None else facts
     docstrings = set()
     for node in ast.walk(tree):
         if isinstance(node, (ast.Module, ast.FunctionDef, ast.ClassDef, ast.AsyncFunctionDef)):
@@ -51,50 +122,105 @@ def _literal_facts(tree: ast.AST) -> list[tuple[int, object]]:
     for node in ast.walk(tree):
         if not isinstance(node, ast.Constant) or id(node) in docstrings:
             continue
-        if isinstance(node.value, float) and node.value in NOTE_FACTS:
-            found.append((node.lineno, node.value))
-        elif isinstance(node.value, str):
-            for fact in NOTE_FACTS:
-                text = f"{fact:g}"
-                s = node.value
-                i = s.find(text)
-                while i >= 0:
-                    before = s[i - 1] if i else " "
-                    after = s[i + len(text)] if i + len(text) < len(s) else " "
-                    if not (before.isdigit() or before == ".") and not after.isdigit():
-                        found.append((node.lineno, s))
-                        break
-                    i = s.find(text, i + 1)
+        value = node.value
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            if float(value) in facts:
+                found.append((node.lineno, value))
+        elif isinstance(value, str) and any(_quotes(value, fact) for fact in facts):
+            found.append((node.lineno, value))
     return found
 
 
-def test_no_note_facts_as_literals_in_the_package():
-    offenders = []
-    for path in sorted(PACKAGE.rglob("*.py")):
-        if path in LOADERS:
-            continue
-        for line, value in _literal_facts(ast.parse(path.read_text())):
-            offenders.append(f"{path.relative_to(ROOT)}:{line}: {value!r}")
-    assert not offenders, "facts of the note typed into code:\n" + "\n".join(offenders)
-
-
-def test_no_note_facts_as_literals_in_notebook_code():
-    offenders = []
+def _typed_facts() -> dict[tuple[str, float], list[str]]:
+    """(file, fact) -> where it is typed, in the package (outside the loaders) and in the code
+    cells of the notebooks (captions included)."""
+    sources = [(str(path.relative_to(ROOT)), "", path.read_text())
+               for path in sorted(PACKAGE.rglob("*.py")) if path not in LOADERS]
     for path in sorted((ROOT / "notebooks").glob("*.ipynb")):
         for i, cell in enumerate(json.loads(path.read_text())["cells"]):
-            if cell["cell_type"] != "code":
-                continue
-            source = "".join(cell["source"])
-            for line, value in _literal_facts(ast.parse(source)):
-                offenders.append(f"{path.name} cell {i} line {line}: {value!r}")
-    assert not offenders, "facts of the note typed into notebooks:\n" + "\n".join(offenders)
+            if cell["cell_type"] == "code":
+                sources.append((f"notebooks/{path.name}", f" cell {i}", "".join(cell["source"])))
+    found: dict[tuple[str, float], list[str]] = {}
+    for name, where, text in sources:
+        for line, value in _literal_facts(ast.parse(text)):
+            facts = ([float(value)] if not isinstance(value, str)
+                     else [f for f in NOTE_FACTS if _quotes(value, f)])
+            for fact in facts:
+                found.setdefault((name, fact), []).append(f"{name}{where} line {line}: "
+                                                          f"{value!r:.80}")
+    return found
+
+
+#: Facts still typed where they were found when this test began to read every fact of
+#: data/ (file, value): each is to move to data/ (or be read from the claims register) by
+#: the file's owner. The test fails on any typed fact not listed here, and on a listed one
+#: that is gone (so the list only shrinks).
+STILL_TYPED = {
+    ("trailblazer/flow/transport.py", 0.66),  # Bird's VHS exponent of air, not the bluntness
+    ("trailblazer/note/bodies.py", 0.102), ("trailblazer/note/bodies.py", 0.117),
+    ("trailblazer/note/reentry.py", 0.324),
+    ("trailblazer/note/study/afterbody.py", 174.0),
+    ("trailblazer/note/study/statements.py", 2.75),
+    ("trailblazer/note/study/statements.py", 17.4),
+    ("notebooks/02_models_fig01_02.ipynb", 0.102), ("notebooks/02_models_fig01_02.ipynb", 0.117),
+    ("notebooks/02_models_fig01_02.ipynb", 0.662),
+    ("notebooks/03_configurations_fig03.ipynb", 0.66),
+    ("notebooks/05_test_conditions.ipynb", 0.66), ("notebooks/05_test_conditions.ipynb", 13.5),
+    ("notebooks/05_test_conditions.ipynb", 137.0),
+    ("notebooks/06_flowfield_fig04.ipynb", 0.324), ("notebooks/06_flowfield_fig04.ipynb", 174.0),
+    ("notebooks/07_aerodynamics_fig05_08.ipynb", 0.324),
+    ("notebooks/07b_panel_convergence.ipynb", 0.324),
+    ("notebooks/07b_panel_convergence.ipynb", 147.0),
+    ("notebooks/07b_panel_convergence.ipynb", 174.0),
+    ("notebooks/07c_pressure_laws.ipynb", 174.0),
+    ("notebooks/08_motion_fig09_11.ipynb", 14000.0),
+    ("notebooks/08_motion_fig09_11.ipynb", 15900.0),
+    ("notebooks/08_motion_fig09_11.ipynb", 2.75), ("notebooks/08_motion_fig09_11.ipynb", -3.148),
+    ("notebooks/08_motion_fig09_11.ipynb", -4.086),
+    ("notebooks/08_motion_fig09_11.ipynb", -0.645),
+    ("notebooks/09_explorer.ipynb", 0.662),
+}
+
+
+def test_the_facts_are_read_from_data():
+    # the note's Mach numbers, boundary angle, bands and angles are among the facts searched
+    for value in (6.8, 21.2, 19.8, 56.0, 174.0, 13.5, 2.75, 0.324, 15900.0):
+        assert value in NOTE_FACTS, value
+    assert not any(_is_signature(v) for v in (0.0, 1.0, 2.0, 9.0, 20.0, 90.0, 180.0, 0.05))
+
+
+def test_no_new_note_fact_typed_in_code_or_notebooks():
+    typed = _typed_facts()
+    new = {k: v for k, v in typed.items() if k not in STILL_TYPED}
+    assert not new, "facts of the note typed into code or notebooks (read them from data/):\n" \
+        + "\n".join(f"{w}  [{', '.join(NOTE_FACTS[k[1]][:2])}]" for k, v in sorted(new.items())
+                    for w in v)
+    gone = sorted(STILL_TYPED - set(typed))
+    assert not gone, f"no longer typed: remove from STILL_TYPED: {gone}"
 
 
 def test_the_checker_finds_a_typed_fact():
-    # The literal test must not pass vacuously: a typed Mach number and a caption are caught,
-    # a docstring, 16.8 and 6.85 are not.
-    tree = ast.parse('"""At M = 6.8."""\nmach = 6.8\nx = 16.8 + 6.85\ncap = "M 21.2, air"\n')
-    assert [v for _, v in _literal_facts(tree)] == [6.8, "M 21.2, air"]
+    # The literal test must not pass vacuously: a typed Mach number, an integer angle of the
+    # note and a caption are caught; a docstring, 16.8, 6.85, a claim id and a key are not.
+    tree = ast.parse('"""At M = 6.8."""\nmach = 6.8\nx = 16.8 + 6.85\ncap = "M 21.2, air"\n'
+                     'a = 174\nk = "C57"\nkey = "ca_at_174"\n')
+    assert [v for _, v in _literal_facts(tree)] == [6.8, "M 21.2, air", 174]
+
+
+def test_a_fact_typed_into_a_module_fails_the_layout_test(tmp_path, monkeypatch):
+    # the test of the test: a copy of the package with the helium alpha range typed into one
+    # module is caught, and only that
+    copy = tmp_path / "trailblazer"
+    shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    module = copy / "aero" / "panel.py"
+    module.write_text(module.read_text() + "\nHELIUM_ALPHA_MAX_DEG = 56.0\n")
+    monkeypatch.setattr(sys.modules[__name__], "PACKAGE", copy)
+    monkeypatch.setattr(sys.modules[__name__], "LOADERS",
+                        {copy / "note" / "data.py", copy / "note" / "conditions.py"})
+    monkeypatch.setattr(sys.modules[__name__], "ROOT", tmp_path)
+    typed = _typed_facts()
+    new = {k for k in typed if k not in STILL_TYPED}
+    assert new == {("trailblazer/aero/panel.py", 56.0)}
 
 
 def test_importing_the_package_reads_no_data_file():
@@ -133,3 +259,65 @@ def test_committed_scenarios_equal_their_generator(model):
     committed = (ROOT / "scenarios" / f"trailblazer_{model}.toml").read_text()
     assert committed == expected, (f"scenarios/trailblazer_{model}.toml differs from "
                                    "trailblazer.note.reentry.scenario_toml: regenerate it")
+
+
+def _third_party_imports() -> dict[str, set[str]]:
+    """Top-level names the package imports (anywhere in a module), outside the stdlib."""
+    found: dict[str, set[str]] = {}
+    for path in sorted(PACKAGE.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                names = [node.module]
+            else:
+                continue
+            for name in names:
+                root = name.split(".")[0]
+                if root != "trailblazer" and root not in sys.stdlib_module_names:
+                    found.setdefault(root, set()).add(str(path.relative_to(ROOT)))
+    return found
+
+
+def _declared_distributions() -> set[str]:
+    import tomllib
+
+    from packaging.requirements import Requirement
+    from packaging.utils import canonicalize_name
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    return {canonicalize_name(Requirement(r).name) for r in project["dependencies"]}
+
+
+def test_every_third_party_import_is_declared_in_pyproject():
+    from importlib.metadata import packages_distributions
+
+    from packaging.utils import canonicalize_name
+
+    distributions = packages_distributions()
+    declared = _declared_distributions()
+    missing = {}
+    for name, where in _third_party_imports().items():
+        dists = {canonicalize_name(d) for d in distributions.get(name, [name])}
+        if not dists & declared:
+            missing[name] = sorted(where)[:3]
+    assert not missing, f"imported by the package but not in pyproject dependencies: {missing}"
+
+
+def test_the_import_check_sees_function_level_imports():
+    # psutil is imported only inside functions (publish/worker.py, publish/pipeline.py)
+    assert "psutil" in _third_party_imports()
+
+
+def _developing_modules() -> set[str]:
+    """Module paths named in DEVELOPING.md's module list (``trailblazer/...py`` in backticks)."""
+    text = (ROOT / "DEVELOPING.md").read_text()
+    section = text.split("## Modules, one line each", 1)[1].split("\n## ", 1)[0]
+    return set(re.findall(r"^- `(trailblazer/[\w/]+\.py)`", section, re.M))
+
+
+def test_developing_names_every_module():
+    tree = {str(p.relative_to(ROOT)) for p in PACKAGE.rglob("*.py")}
+    named = _developing_modules()
+    assert named == tree, (f"not in DEVELOPING.md: {sorted(tree - named)}; "
+                           f"not in the package: {sorted(named - tree)}")

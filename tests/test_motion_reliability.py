@@ -1,7 +1,7 @@
-"""Regression tests: every try of the reliability review that concerns scenarios and ``simulate``.
+"""Bad and edge-case scenarios and output paths of ``simulate``: refused or run, never a crash.
 
-Each case below is one row of the review (the reliability review, tables S, O
-and C, commit 4728a30), rerun as a call of ``simulate_command`` (or the command line).
+Each case below (labelled S.. scenario, O.. output path, C.. command line) is a call of
+``simulate_command`` (or the command line).
 Expected: the exit code and the words the message must contain (file, key, value, allowed
 range), or for the runs that must succeed, numbers of the written time history checked
 against the scenario (its start, its event) or a closed form.
@@ -154,8 +154,8 @@ def _write(tmp_path, text, name="bad.toml"):
     return path
 
 
-@pytest.mark.parametrize("review_id, text, words", REJECTED, ids=[r[0] for r in REJECTED])
-def test_rejected_scenario_names_file_key_value_and_range(tmp_path, capsys, review_id, text,
+@pytest.mark.parametrize("case, text, words", REJECTED, ids=[r[0] for r in REJECTED])
+def test_rejected_scenario_names_file_key_value_and_range(tmp_path, capsys, case, text,
                                                           words):
     out = tmp_path / "out.csv"
     code = simulate_command(_write(tmp_path, text), out)
@@ -163,7 +163,7 @@ def test_rejected_scenario_names_file_key_value_and_range(tmp_path, capsys, revi
     assert code == 2, err
     assert err.count("bad.toml") == 1, err          # the file, named once
     for word in words:
-        assert word in err, f"{review_id}: {word!r} not in {err!r}"
+        assert word in err, f"{case}: {word!r} not in {err!r}"
     assert "invalid axisymmetric table" not in err  # S30/S31: no double wrapping
     assert PROGRESS not in err and not out.exists()   # nothing was run or written
     assert "Traceback" not in err
@@ -227,8 +227,8 @@ def test_S41_ardc_run_to_the_ground_ends_there_with_rc0(tmp_path, capsys):
     assert table["time"].iloc[0] == 0.0 and table["altitudeMsl_ft"].iloc[0] == 250000.0
 
 
-@pytest.mark.parametrize("review_id, atmosphere", [("S45", "us1976"), ("S46", "vacuum")])
-def test_pole_start_has_no_nan(tmp_path, capsys, review_id, atmosphere):
+@pytest.mark.parametrize("case, atmosphere", [("S45", "us1976"), ("S46", "vacuum")])
+def test_pole_start_has_no_nan(tmp_path, capsys, case, atmosphere):
     """Latitude 90: a drop along the spin axis; altitude falls by the free-fall closed
     form of the polar gravity (g ~ 32.26 ft/s^2 there) to 2 %."""
     text = sub(sub(sub(CASE1, "latitude_deg = 0.0", "latitude_deg = 90.0"),
@@ -244,14 +244,14 @@ def test_pole_start_has_no_nan(tmp_path, capsys, review_id, atmosphere):
     assert drop == pytest.approx(0.5 * 32.26 * 25.0, rel=0.02)
 
 
-@pytest.mark.parametrize("review_id, changes, rows", [
+@pytest.mark.parametrize("case, changes, rows", [
     ("S47", [("output_step_s = 0.1", "output_step_s = 1000")], [0.0, 30.0]),
     ("S48", [("duration_s = 30.0", "duration_s = 1e-9")], [0.0, 1e-9]),
     ("S49", [("latitude_deg = 0.0", "latitude_deg = 89.9999"),
              ("duration_s = 30.0", "duration_s = 1.0"), ("output_step_s = 0.1",
                                                           "output_step_s = 1.0")], [0.0, 1.0]),
 ])
-def test_edge_runs_that_succeed(tmp_path, capsys, review_id, changes, rows):
+def test_edge_runs_that_succeed(tmp_path, capsys, case, changes, rows):
     text = CASE1
     for old, new in changes:
         text = sub(text, old, new)
@@ -262,11 +262,11 @@ def test_edge_runs_that_succeed(tmp_path, capsys, review_id, changes, rows):
     assert not table.isna().any().any()
 
 
-@pytest.mark.parametrize("review_id, content, words", [
+@pytest.mark.parametrize("case, content, words", [
     ("S50", b"\xef\xbb\xbf" + CASE1.encode(), ["bad.toml", "byte-order mark", "BOM"]),
     ("S51", bytes(range(120, 256)) * 2, ["bad.toml", "not UTF-8 text", "byte 0x"]),
 ])
-def test_unreadable_bytes(tmp_path, capsys, review_id, content, words):
+def test_unreadable_bytes(tmp_path, capsys, case, content, words):
     path = tmp_path / "bad.toml"
     path.write_bytes(content)
     assert simulate_command(path, tmp_path / "out.csv") == 2
@@ -295,18 +295,18 @@ def test_O1_output_equal_to_input_is_refused(tmp_path, capsys):
     assert path.read_text() == FAST
 
 
-@pytest.mark.parametrize("review_id, target, words", [
+@pytest.mark.parametrize("case, target, words", [
     ("O2", "/proc/trailblazer-missing/out.csv", ["cannot create directory"]),
     ("O3", "{tmp}", ["is a directory"]),
     ("O4", "{tmp}/file.toml/out.csv", ["file.toml is a file, not a directory"]),
     ("O6", "/sys/out.csv", ["cannot write in /sys"]),
 ])
-def test_unwritable_output_is_refused_before_the_run(tmp_path, capsys, review_id, target,
+def test_unwritable_output_is_refused_before_the_run(tmp_path, capsys, case, target,
                                                      words):
     scenario = _write(tmp_path, FAST, "file.toml")
     target = target.format(tmp=tmp_path)
     top = Path("/" + target.split("/")[1])
-    if review_id in ("O2", "O6") and not top.is_dir():
+    if case in ("O2", "O6") and not top.is_dir():
         pytest.skip(f"no {top} here")
     assert simulate_command(scenario, target) == 2
     err = capsys.readouterr().err
@@ -361,14 +361,14 @@ def test_O7_interrupt_leaves_previous_output(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["long.toml", "out.csv"]
 
 
-@pytest.mark.parametrize("review_id, argv, words", [
+@pytest.mark.parametrize("case, argv, words", [
     ("C01", ["simulate"], ["required", "scenario", "-o/--output"]),
     ("C02", ["simulate", "x.toml"], ["required", "-o/--output"]),
     ("C03", ["simulate", "x.toml", "-o"], ["-o/--output", "expected one argument"]),
     ("C04", ["simulate", "x.toml", "-o", "x.csv", "--fast"], ["unrecognized arguments: --fast"]),
     ("C05", ["simulate", "a.toml", "b.toml", "-o", "x.csv"], ["unrecognized arguments: b.toml"]),
 ])
-def test_command_line_usage_errors(capsys, review_id, argv, words):
+def test_command_line_usage_errors(capsys, case, argv, words):
     with pytest.raises(SystemExit) as info:
         main(argv)
     assert info.value.code == 2

@@ -1,4 +1,4 @@
-"""Tests of trailblazer.newtonian against closed forms, limits, pygasflow and brute force."""
+"""Tests of trailblazer.aero.newtonian against closed forms, limits, pygasflow and brute force."""
 
 import numpy as np
 import pytest

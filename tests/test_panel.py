@@ -1,8 +1,8 @@
-"""Tests of the Newtonian panel method and its ray-cast shadowing (trailblazer.panel).
+"""Tests of the Newtonian panel method and its ray-cast shadowing (trailblazer.aero.panel).
 
 Every number is checked against something independent: closed forms (sphere, flat disk,
 cube, two disks), another library (pygasflow's sharp cone, Wells and Armstrong 1962), the
-exact body-alone theory of trailblazer.newtonian, and the geometric free-stream shadow
+exact body-alone theory of trailblazer.aero.newtonian, and the geometric free-stream shadow
 boundary of trailblazer.geometry.
 """
 

@@ -1,4 +1,4 @@
-"""Tests of trailblazer.stability on tables with known answers and on the exact theory."""
+"""Tests of trailblazer.aero.stability on tables with known answers and on the exact theory."""
 
 import numpy as np
 import pytest

@@ -162,5 +162,5 @@ def test_nitrogen_saturation_rejects_pressure_above_critical():
 
 
 def test_tunnel_condition_rejects_a_gas_that_is_not_a_gas_instance():
-    with pytest.raises(ValueError, match="gas must be a trailblazer.tunnel.Gas"):
+    with pytest.raises(ValueError, match="gas must be a trailblazer.flow.tunnel.Gas"):
         TunnelCondition.from_note_units("xenon", 6.8, 10.0, 550.0)

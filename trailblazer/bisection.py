@@ -2,7 +2,8 @@
 
 Used where a property turns on at an unknown value, and only "yes" or "no" can be asked: the
 first angle of attack at which a component is reached by the free stream
-(:func:`trailblazer.panel.onset_alpha_deg`, :func:`trailblazer.flowfield.impact_onset_alpha_deg`).
+(:func:`trailblazer.aero.panel.onset_alpha_deg`,
+:func:`trailblazer.geometry.outline.impact_onset_alpha_deg`).
 """
 
 from __future__ import annotations
@@ -27,6 +28,11 @@ def bisect_switch(predicate, lo, hi, tol):
     -------
     float
         The upper end of the final bracket, where ``predicate`` is true.
+
+    Examples
+    --------
+    >>> round(bisect_switch(lambda x: x * x > 2.0, 1.0, 2.0, 1e-9), 8)  # sqrt(2)
+    1.41421356
     """
     lo, hi = float(lo), float(hi)
     while hi - lo > tol:

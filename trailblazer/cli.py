@@ -62,7 +62,8 @@ def _study(args) -> int:
 def claims_command(build_dir: Path | None = None, register: Path | None = None) -> int:
     """``python -m trailblazer claims``: score the last build against the note.
 
-    Checks that the build is fit to be scored (:func:`trailblazer.note.claims.build_problems`:
+    Checks that the build is fit to be scored
+    (:func:`trailblazer.note.claims.freshness.build_problems`:
     it succeeded and is not older than the register), reads ``<build>/results/*.json``
     (build directory: ``build_dir`` or :func:`trailblazer.publish.export.build_dir`),
     evaluates every claim of ``register`` (default ``data/claims.csv``), prints the scorecard

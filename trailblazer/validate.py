@@ -39,7 +39,17 @@ def check_greater(name, value, lower):
 
 
 def check_range(name, value, lower, upper, *, unit=""):
-    """Return ``value`` as float(s); raise ValueError unless lower <= value <= upper."""
+    """Return ``value`` as float(s); raise ValueError unless lower <= value <= upper.
+
+    Examples
+    --------
+    >>> check_range("mach", 6.8, 1.0, 30.0)
+    6.8
+    >>> check_range("mach", 0.5, 1.0, 30.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: mach must be in [1.0, 30.0], got 0.5
+    """
     arr = np.asarray(check_finite(name, value), dtype=float)
     bad_mask = (arr < lower) | (arr > upper)
     if np.any(bad_mask):

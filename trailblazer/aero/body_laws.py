@@ -5,7 +5,8 @@ surface kind (nose cap, cone frustum, flat base) may carry any law of
 :mod:`trailblazer.aero.pressure_laws` (tangent cone or wedge on the frustum, Prandtl-Meyer
 expansion, vacuum or base pressure on surfaces turned away from the flow). A component whose
 law is the note's kind of law (``K sin^2`` with the Newtonian shadow) is computed by the
-closed forms of :mod:`trailblazer.aero.newtonian` unchanged, so :meth:`LawSet.note` gives
+closed forms of :mod:`trailblazer.aero.newtonian` unchanged, so
+:meth:`~trailblazer.aero.pressure_laws.LawSet.note` gives
 exactly (bit for bit) :func:`trailblazer.aero.newtonian.body_alone`.
 
 Other laws: the pressure depends on the local inclination only, and on a ring of an
@@ -120,17 +121,6 @@ def ring_moments(a, b, kind: str, laws: LawSet, n_nodes: int = 24):
     return q0, q1
 
 
-def _generator_moments(theta, x_start, r_start, r_end, moment_center_x):
-    """``I1 = int r ds``, ``Ir = int r^2 ds``, ``Ix = int (x - x_m) r ds`` of a frustum."""
-    st, ct = np.sin(theta), np.cos(theta)
-    slant = (r_end - r_start) / st
-    i1 = r_start * slant + 0.5 * st * slant**2
-    i_r = (r_end**3 - r_start**3) / (3.0 * st)
-    i_x = (x_start - moment_center_x) * i1 + ct * (0.5 * r_start * slant**2
-                                                   + st * slant**3 / 3.0)
-    return i1, i_r, i_x
-
-
 def frustum_coefficients(alpha_deg, *, half_angle_deg, x_start, r_start, r_end,
                          moment_center_x, ref_area, ref_length, laws: LawSet,
                          kind: str = "frustum", n_nodes: int = 24) -> nt.Coefficients:
@@ -150,7 +140,7 @@ def frustum_coefficients(alpha_deg, *, half_angle_deg, x_start, r_start, r_end,
     ref_length = check_greater("ref_length", ref_length, 0.0)
     alpha = np.radians(alpha_deg)
     st, ct = np.sin(theta), np.cos(theta)
-    i1, i_r, i_x = _generator_moments(theta, x_start, r_start, r_end, moment_center_x)
+    i1, i_r, i_x = nt.frustum_generator_moments(theta, x_start, r_start, r_end, moment_center_x)
     q0, q1 = ring_moments(st * np.cos(alpha), ct * np.sin(alpha), kind, laws, n_nodes)
     return nt.Coefficients(alpha_deg, -ct * i1 * q1 / ref_area, st * i1 * q0 / ref_area,
                            (st * i_r + ct * i_x) * q1 / (ref_area * ref_length))

@@ -4,9 +4,9 @@ of the note's schlieren photographs (Fig. 4, pp. 6, 21-22).
 This is an *estimate* built from correlations, not a flow solution:
 
 1. **Outline.** A body of revolution seen side-on shows its meridian section, so the
-   pitch-plane picture is the outline of :meth:`trailblazer.geometry.Configuration.segments`
+   pitch-plane picture is the outline of :meth:`trailblazer.geometry.shapes.Configuration.segments`
    mirrored about the axis, in body diameters, rotated into wind axes (free stream along
-   +X). Body axes and the sign of alpha are those of :mod:`trailblazer.panel`: the flow
+   +X). Body axes and the sign of alpha are those of :mod:`trailblazer.aero.panel`: the flow
    direction in body axes is (cos alpha, sin alpha), so at a small positive alpha the flow
    meets the lower (z < 0) side, and alpha = 180 deg is flow onto the base.
 2. **Impact and shadow.** An edge of the outline is in the Newtonian impact region when it
@@ -16,7 +16,7 @@ This is an *estimate* built from correlations, not a flow solution:
 3. **Effective blunt body.** Along the *envelope* of the outline (the skirt cavity
    filled: the flow stagnates in a cavity that faces it), the subsonic region is the
    contiguous run of open (facing, unshielded) edges inclined to the flow by more than
-   the Newtonian sonic inclination delta* (:func:`trailblazer.shock.sonic_inclination_deg`,
+   the Newtonian sonic inclination delta* (:func:`trailblazer.flow.shock.sonic_inclination_deg`,
    46.2 deg in the air tunnel); of several such runs, the one spanning the largest distance
    across the flow. Its two ends are the sonic points. The effective nose is the
    sphere whose own sonic points span the same lateral distance 2h:
@@ -25,7 +25,7 @@ This is an *estimate* built from correlations, not a flow solution:
    gives R_eff = R_face / cos(delta*), an effective body fixed by its sonic points in the
    spirit of Kaattari's method for blunt bodies (G. E. Kaattari, NASA TN D-4539, 1968),
    here with the Newtonian sonic point.
-4. **Bow shock.** Billig's hyperbola (:mod:`trailblazer.shock`) with standoff
+4. **Bow shock.** Billig's hyperbola (:mod:`trailblazer.flow.shock`) with standoff
    0.143 exp(3.24/M^2) R_eff ahead of the upstream-most point of the envelope, vertex
    curvature 1.143 exp(0.54/(M-1)^1.2) R_eff, axis along the free stream through the
    centre of the effective sphere. Each side (upper, lower) has its own asymptote: the
@@ -69,10 +69,10 @@ from trailblazer.flow.shock import (
     sonic_inclination_deg,
 )
 from trailblazer.geometry.outline import (
-    _edges,
-    _shielded,
     cyclic_runs,
     envelope_outline,
+    polygon_edges,
+    shielded_edges,
     to_wind_frame,
 )
 from trailblazer.geometry.shapes import Configuration
@@ -97,7 +97,7 @@ class BowShock:
 
     Wind axes: X along the free stream, Z up, origin at the nose tip, lengths in body
     diameters. The shock on side ``k`` (``upper``: Z > vertex_z, ``lower``: Z < vertex_z)
-    is X = vertex_x + billig_shock_offset(|Z - vertex_z|, vertex_radius_k, beta_k).
+    is ``X = vertex_x + billig_shock_offset(|Z - vertex_z|, vertex_radius_k, beta_k)``.
 
     Attributes
     ----------
@@ -152,7 +152,7 @@ def _cone_shock_cached(mach, delta_centi_deg, gamma):
 def tangent_cone_shock_angle_deg(mach, inclination_deg, gamma=1.4):
     """Shock angle of the tangent cone: the sharp cone whose half angle is the inclination.
 
-    Taylor-Maccoll weak-shock angle (:func:`trailblazer.gasdynamics.cone_flow`) for a cone
+    Taylor-Maccoll weak-shock angle (:func:`trailblazer.flow.gasdynamics.cone_flow`) for a cone
     of half angle ``inclination_deg`` (rounded to 0.01 deg, results cached); the Mach
     angle for inclinations below 0.5 deg; inclinations beyond the largest cone angle with
     an attached shock are clipped to just below it (the caller then steepens the shock if
@@ -273,7 +273,7 @@ def shock_line(shock: BowShock, side: str, lateral_extent: float, n: int = 200):
     shock : BowShock
     side : {"upper", "lower"}
     lateral_extent : float
-        Largest |Z - vertex_z| drawn, > 0.
+        Largest ``|Z - vertex_z|`` drawn, > 0.
     n : int
         Number of points (>= 2).
 
@@ -310,7 +310,7 @@ def shock_clearance(shock: BowShock, X, Z):
 def _enlarge_radius(rc0, beta, y, x_rel, layer):
     """Smallest vertex radius >= rc0 with x_rel - s(y) >= layer at all points (bisection).
 
-    The offset s of :func:`trailblazer.shock.billig_shock_offset` falls monotonically to 0
+    The offset s of :func:`trailblazer.flow.shock.billig_shock_offset` falls monotonically to 0
     as the vertex radius grows, so a solution exists whenever every x_rel exceeds ``layer``.
     """
 
@@ -358,10 +358,10 @@ def bow_shock(config: Configuration, alpha_deg, mach, gamma=1.4, *,
     gamma = float(check_greater("gamma", gamma, 1.0))
     env = envelope_outline(config, n_nose=n_nose)
     xw, zw = to_wind_frame(env.x, env.z, alpha)
-    xa, za, xb, zb, nx, nz, xm, zm = _edges(xw, zw)
+    xa, za, xb, zb, nx, nz, xm, zm = polygon_edges(xw, zw)
     incl = np.degrees(np.arcsin(np.clip(-nx, -1.0, 1.0)))
     facing = -nx > 1e-12
-    open_edges = facing & ~_shielded(xa, za, xb, zb, xm, zm, facing)
+    open_edges = facing & ~shielded_edges(xa, za, xb, zb, xm, zm, facing)
     sonic = float(sonic_inclination_deg(mach, gamma))
     run = _subsonic_run(incl, open_edges, zw, sonic)
     p_a, p_b = _run_ends(run, xw, zw, incl, open_edges, sonic)

@@ -16,14 +16,14 @@ def max_relative_error(result, reference, keys=("CN", "CA", "Cm")):
     ----------
     result, reference : mapping
         Coefficient arrays on the same alpha grid (``result["CN"]`` etc.; a
-        :class:`trailblazer.newtonian.Coefficients` works as ``reference``).
+        :class:`trailblazer.aero.newtonian.Coefficients` works as ``reference``).
     keys : sequence of str
         Coefficients to compare.
 
     Returns
     -------
     dict
-        key -> max |result - reference| / max |reference|. Dividing by the peak rather than
+        key -> ``max |result - reference| / max |reference|``. Dividing by the peak rather than
         point by point keeps the measure finite where a coefficient crosses zero
         (CN at 0 and 180 deg, Cm at trim).
     """

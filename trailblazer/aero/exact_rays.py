@@ -6,14 +6,14 @@ flat annulus or a spherical segment; whether the ray p + t d (d = (dx, 0, dz), t
 it is decided in closed form: a quadratic for a cone or a sphere (both roots, free of
 cancellation), a plane crossing for an annulus, each hit then checked against the segment's
 extent. Only the surfaces whose bounding box the ray can reach are tested (x moves
-monotonically along the ray and its distance from the axis never falls below |py|).
+monotonically along the ray and its distance from the axis never falls below ``|py|``).
 
 The loops over rays and surfaces are compiled by Numba, without fast-math, with the
 arithmetic of the vectorised NumPy form they replaced operation for operation
 (``benchmarks/bench_exact_shadow.py`` keeps that form and finds no ray decided
 differently). The sphere's extent needs arctan2 and hypot, which stay in NumPy (its SIMD
 versions may differ from the C library's in the last bit): the kernels return the candidate
-sphere hits and :func:`_sphere_hits` checks them.
+sphere hits and :func:`sphere_hits` checks them.
 
 Lengths in the unit of the outline; ``eps`` is 1e-9 of the outline's size.
 """
@@ -31,7 +31,7 @@ import numpy as np
 _REACH_MARGIN = 1e6
 
 
-class _Surface:
+class RevolvedSurface:
     """One outline segment revolved about the x axis, with closed-form ray hits."""
 
     def __init__(self, seg):
@@ -87,13 +87,13 @@ class _Surface:
                 np.full(len(t), self.normal[1]))
 
 
-# Surface kinds in the packed table of :class:`_Outline`.
+# Surface kinds in the packed table of :class:`SurfaceSet`.
 _PLANE, _CONE, _SPHERE = 0.0, 1.0, 2.0
 
 
-class _Outline(tuple):
-    """The surfaces of an outline (a tuple of :class:`_Surface`) with their ray-hit
-    parameters packed for the compiled test :func:`_hit_kernel`.
+class SurfaceSet(tuple):
+    """The surfaces of an outline (a tuple of :class:`RevolvedSurface`) with their ray-hit
+    parameters packed for the compiled test ``_hit_kernel``.
 
     Row j of ``table``: kind, the reach bounds x_lo - margin, x_hi + margin and
     (r_max + margin)^2 of the box test, then plane: x0, r_lo^2, r_hi^2; cone: slope, c0,
@@ -140,7 +140,7 @@ def _roots(a, b, c):
 def _reaches(x, y2, ex, table, j):
     """Whether the ray from x (squared distance ``y2`` >= py^2 from the axis) along x-direction
     ``ex`` can meet the box of surface j: x moves monotonically along the ray with the sign
-    of ex, and the distance from the axis never falls below |py|."""
+    of ex, and the distance from the axis never falls below ``|py|``."""
     away = (ex <= 0.0 and x < table[j, 1]) or (ex >= 0.0 and x > table[j, 2])
     return not away and y2 <= table[j, 3]
 
@@ -236,13 +236,13 @@ def _hit_kernel(px, py, pz, dx, dz, eps, table, n_sphere):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _sample_kernel(x, r, nx, nr, ca, sa, sin_grid, cos_grid, eps, table, n_sphere):
+def sample_ring_kernel(x, r, nx, nr, ca, sa, sin_grid, cos_grid, eps, table, n_sphere):
     """Lit state of the azimuth samples of each ring (rows: rings, columns: samples).
 
     A sample (x, r cos phi_j, r sin phi_j) is lit where it faces the flow,
     -(n_x ca + n_r sin(phi_j) sa) > 0, and its upstream ray meets no plane or cone; the sphere
-    hits of the lit samples are returned as in :func:`_hit_kernel` (ray number i n_phi + j).
-    The tests are those of :func:`_trace`; the terms that do not depend on the azimuth
+    hits of the lit samples are returned as in ``_hit_kernel`` (ray number i n_phi + j).
+    The tests are those of ``_trace``; the terms that do not depend on the azimuth
     (ring position x and ray direction) are computed once per ring, the same operations on
     the same operands.
     """
@@ -323,7 +323,7 @@ def _sample_kernel(x, r, nx, nr, ca, sa, sin_grid, cos_grid, eps, table, n_spher
 def _point_kernel(x, r, nx, nr, ca, sa, sin_phi, cos_phi, eps, table, n_sphere):
     """Lit state of the points (x, r cos phi, r sin phi), one flow (ca, 0, sa) each: facing,
     -(n_x ca + n_r sin(phi) sa) > 0, and no plane or cone on the upstream ray; the sphere hits
-    of the facing points as in :func:`_hit_kernel`."""
+    of the facing points as in ``_hit_kernel``."""
     n = x.shape[0]
     lit = np.zeros(n, dtype=np.bool_)
     cand_ray, cand_surf, cand_z, cand_x = _candidates(2 * n * n_sphere)
@@ -339,31 +339,31 @@ def _point_kernel(x, r, nx, nr, ca, sa, sin_phi, cos_phi, eps, table, n_sphere):
             cand_x[:n_cand])
 
 
-def _lit(surfaces, x, r, nx, nr, phi, ca, sa, eps):
+def lit_points(surfaces, x, r, nx, nr, phi, ca, sa, eps):
     """Facing the flow (cos alpha, 0, sin alpha) and not hidden, at (x, r cos phi, r sin phi)."""
     cos_phi = np.cos(phi)
     lit, ray, surf, hz, hx = _point_kernel(x, r, nx, nr, ca, sa, np.sin(phi), cos_phi, eps,
                                            surfaces.table, surfaces.n_sphere)
     if len(ray):
-        lit[_sphere_hits(surfaces, r[ray] * cos_phi[ray], ray, surf, hz, hx)] = False
+        lit[sphere_hits(surfaces, r[ray] * cos_phi[ray], ray, surf, hz, hx)] = False
     return lit
 
 
 def _hidden(surfaces, px, py, pz, dx, dz, eps):
     """True where the upstream ray from (px, py, pz) along (dx, 0, dz) meets a surface.
 
-    ``surfaces`` is an :class:`_Outline`. Planes and cones are decided in
-    :func:`_hit_kernel`; a sphere hit counts where its polar angle about the centre,
+    ``surfaces`` is an :class:`SurfaceSet`. Planes and cones are decided in
+    ``_hit_kernel``; a sphere hit counts where its polar angle about the centre,
     arctan2(hypot(y, z), x - x_c), lies within the segment's extent.
     """
     hidden, ray, surf, hz, hx = _hit_kernel(px, py, pz, dx, dz, eps, surfaces.table,
                                             surfaces.n_sphere)
     if len(ray):
-        hidden[_sphere_hits(surfaces, py[ray], ray, surf, hz, hx)] = True
+        hidden[sphere_hits(surfaces, py[ray], ray, surf, hz, hx)] = True
     return hidden
 
 
-def _sphere_hits(surfaces, py, ray, surf, hz, hx):
+def sphere_hits(surfaces, py, ray, surf, hz, hx):
     """The candidate sphere hits (from the kernels) that lie on the segment: its polar angle
     about the centre, arctan2(hypot(y, z), x - x_c), within the segment's extent."""
     ang = np.arctan2(np.hypot(py, hz), hx)

@@ -1,13 +1,14 @@
 """Exact Newtonian shadow of a body of revolution: the reference for every afterbody number.
 
-The outline of a configuration (:meth:`trailblazer.geometry.Configuration.segments`) is made
+The outline of a configuration (:meth:`trailblazer.geometry.shapes.Configuration.segments`) is made
 of straight segments and circular arcs centred on the axis. Revolved, they are cone
 frustums (cylinders), flat annuli (disks) and spherical segments, and whether the ray from
 a surface point upstream (along -V_hat) meets one of them is decided in closed form: a
 quadratic for a cone or a sphere, a plane crossing for an annulus, each hit then checked
 against the segment's extent (:mod:`trailblazer.aero.exact_rays`, compiled loops with the
 arithmetic of NumPy). No triangles, no mesh: this module shares nothing with
-:mod:`trailblazer.panel` and :mod:`trailblazer.raycast` but the outline, the pressure laws
+:mod:`trailblazer.aero.panel` and :mod:`trailblazer.geometry.raycast` but the outline, the pressure
+laws
 and the axes, so it is an independent check of them.
 
 Integration
@@ -27,8 +28,8 @@ onsets where shadow edges start or stop, also when they fall between the nodes. 
 is the Newtonian integral over the exact smooth surface (not a faceted one) to about
 ``tol``.
 
-Axes, signs, laws and reference quantities are those of :mod:`trailblazer.panel` and
-:mod:`trailblazer.newtonian` (x aft from the nose tip, V_hat = (cos alpha, 0, sin alpha),
+Axes, signs, laws and reference quantities are those of :mod:`trailblazer.aero.panel` and
+:mod:`trailblazer.aero.newtonian` (x aft from the nose tip, V_hat = (cos alpha, 0, sin alpha),
 CA positive for drag at alpha = 0, Cm positive nose up about (moment_center_x, 0, 0)).
 Lengths in any unit shared by the configuration, ``moment_center_x`` and ``ref_length``.
 """
@@ -38,7 +39,13 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from trailblazer.aero.exact_rays import _lit, _Outline, _sample_kernel, _sphere_hits, _Surface
+from trailblazer.aero.exact_rays import (
+    RevolvedSurface,
+    SurfaceSet,
+    lit_points,
+    sample_ring_kernel,
+    sphere_hits,
+)
 from trailblazer.validate import check_finite, check_greater, check_range
 
 __all__ = ["coefficients", "Reference"]
@@ -140,12 +147,12 @@ def _ring_batch(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
     sin_grid, cos_grid, sin_2grid = np.sin(grid), np.cos(grid), np.sin(2.0 * grid)
     cos3_grid = cos_grid**3
     # The facing test and the rays of every sample (ring i, azimuth j) at once.
-    lit, ray, surf, hz, hx = _sample_kernel(x, r, nx, nr, ca, sa, sin_grid[:n_phi],
+    lit, ray, surf, hz, hx = sample_ring_kernel(x, r, nx, nr, ca, sa, sin_grid[:n_phi],
                                             cos_grid[:n_phi], eps, surfaces.table,
                                             surfaces.n_sphere)
     if len(ray):
         ri, rj = np.divmod(ray, n_phi)
-        hit = _sphere_hits(surfaces, r[ri] * cos_grid[rj], ray, surf, hz, hx)
+        hit = sphere_hits(surfaces, r[ri] * cos_grid[rj], ray, surf, hz, hx)
         lit.reshape(-1)[hit] = False
     lit = np.concatenate([lit, lit[:, :1]], axis=1)
     lo_lit, hi_lit = lit[:, :-1], lit[:, 1:]
@@ -158,7 +165,7 @@ def _ring_batch(surfaces, x, r, nx, nr, ca, sa, n_phi, eps):
     edge_flow = ca[ii], sa[ii]
     for _ in range(_BISECTIONS):
         mid = 0.5 * (lo + hi)
-        now = _lit(surfaces, *edge_rings, mid, *edge_flow, eps)
+        now = lit_points(surfaces, *edge_rings, mid, *edge_flow, eps)
         same = now == state_lo
         lo = np.where(same, mid, lo)
         hi = np.where(same, hi, mid)
@@ -284,9 +291,11 @@ def coefficients(config, alpha_deg, cp_max, moment_center_x, ref_area, ref_lengt
 
     Parameters
     ----------
-    config : trailblazer.geometry.Configuration or sequence of trailblazer.geometry.Segment
+    config : trailblazer.geometry.shapes.Configuration or sequence of
+    trailblazer.geometry.shapes.Segment
         Closed outline of straight segments and arcs centred on the axis, from the nose to
-        the aft axis with the solid on the right (:meth:`Configuration.segments`).
+        the aft axis with the solid on the right
+        (:meth:`~trailblazer.geometry.shapes.Configuration.segments`).
     alpha_deg : float or array_like
         Angle(s) of attack, deg, in [0, 180].
     cp_max : float
@@ -329,7 +338,7 @@ def coefficients(config, alpha_deg, cp_max, moment_center_x, ref_area, ref_lengt
         raise ValueError("config must be a Configuration or a non-empty list of Segments")
     corners = np.array([s.start for s in segments] + [s.end for s in segments], dtype=float)
     eps = 1e-9 * float(np.ptp(corners, axis=0).max() or 1.0)
-    surfaces = _Outline([_Surface(s) for s in segments], eps)
+    surfaces = SurfaceSet([RevolvedSurface(s) for s in segments], eps)
     per_seg, errors = _integrate(surfaces, np.radians(alpha), cp_max, xm, ref_area,
                                  ref_length, int(n_phi), tol, int(n_cells), eps)
 

@@ -63,7 +63,7 @@ def face_geometry(mesh) -> FaceGeometry:
     mesh : object
         Any object with ``vertices`` (n, 3), ``faces`` (m, 3) int counter-clockwise seen
         from outside, ``law`` (m,) str and ``component`` (m,) str, such as
-        ``trailblazer.mesh.TriMesh``.
+        ``trailblazer.geometry.mesh.TriMesh``.
 
     Returns
     -------
@@ -128,7 +128,7 @@ def exposed_faces(centroid, normal, vertices):
     Barber, Dobkin and Huhdanpaa, ACM TOMS 22, 1996, through :class:`scipy.spatial.ConvexHull`).
     A face is exposed if a hull facet has its outward normal (to 1e-8) and its centroid lies
     on that facet's plane (to 1e-8 of the mesh size); the pairs of close normals come from
-    two k-d trees (:meth:`scipy.spatial.cKDTree.sparse_distance_matrix`). A face that
+    two k-d trees (``scipy.spatial.cKDTree.sparse_distance_matrix``). A face that
     matches no facet is treated as not exposed, which costs time but never changes a result.
 
     Parameters
@@ -164,7 +164,9 @@ def exposed_faces(centroid, normal, vertices):
     on_plane = face[np.abs(dist) <= 1e-8 * scale]
     return np.bincount(on_plane, minlength=len(normal)) > 0
 
-def _check_alpha(alpha_deg):
+def alpha_array(alpha_deg):
+    """Angles of attack checked in [0, 180] deg, as a 1-D float array, and whether a scalar
+    was given (so a function can return scalars for a scalar)."""
     alpha = check_range("alpha_deg", alpha_deg, 0.0, 180.0, unit="deg")
     return np.atleast_1d(np.asarray(alpha, dtype=float)), np.ndim(alpha_deg) == 0
 
@@ -181,14 +183,16 @@ def flow_direction(alpha_deg):
     numpy.ndarray, shape (3,) or (k, 3)
         Unit vectors; alpha = 0 points from the nose towards the base (+x).
     """
-    alpha, scalar = _check_alpha(alpha_deg)
+    alpha, scalar = alpha_array(alpha_deg)
     a = np.radians(alpha)
     v = np.stack([np.cos(a), np.zeros_like(a), np.sin(a)], axis=1)
     return v[0] if scalar else v
 
-def _sin_delta(geometry, v_hat):
-    # sin(delta) = -n . V_hat, positive on faces that the flow meets.
+def sin_delta(geometry, v_hat):
+    """``sin(delta) = -n . V_hat`` of every face (k, m) for flow directions ``v_hat`` (k, 3):
+    positive on faces the flow meets (Newtonian inclination, note p. 5)."""
     return -(v_hat @ geometry.normal.T)
 
-def _geometry(mesh):
+def as_face_geometry(mesh):
+    """``mesh`` itself if it is a :class:`FaceGeometry`, else :func:`face_geometry` of it."""
     return mesh if isinstance(mesh, FaceGeometry) else face_geometry(mesh)

@@ -34,7 +34,7 @@ meets a convex solid in one segment. At a surface point whose normal faces the f
 segment and nothing upstream of it belongs to the body: no part of the body can shadow
 another part. Points with ``-u . n <= 0`` are in the shadow by the Newtonian rule. Hence the
 exact Newtonian integral needs only the local test ``-u . n > 0``; afterbodies (nozzle,
-antenna flare) break convexity and are handled by :mod:`trailblazer.panel`.
+antenna flare) break convexity and are handled by :mod:`trailblazer.aero.panel`.
 
 Lengths are in any one unit (metres inside the project); the coefficients are
 dimensionless. Angles of attack are in degrees at the interface (``alpha_deg``) and must lie
@@ -66,6 +66,7 @@ __all__ = [
     "impact_cp",
     "ring_integrals",
     "sphere_segment",
+    "frustum_generator_moments",
     "cone_frustum",
     "base_disk",
     "body_alone",
@@ -140,7 +141,7 @@ class PressureLaw:
         """The note's law (p. 5): Cp,max(M, gamma) on the sphere and base, 2 on the cone.
 
         Cp,max is the Rayleigh-pitot stagnation pressure coefficient
-        (:func:`trailblazer.gasdynamics.cp_max`); the note used
+        (:func:`trailblazer.flow.gasdynamics.cp_max`); the note used
         its air tunnel's values (trailblazer.note.conditions.medium).
         Raises ValueError for M <= 1 or gamma <= 1 (or NaN).
         """
@@ -180,8 +181,13 @@ def impact_cp(sin_delta, cp_max=2.0):
         ``<= 0`` face away from the flow (shadow).
     cp_max : float
         2 for the impact law, Cp,max for the modified law (p. 5); in (0, 2] (the bound of
-        :func:`trailblazer.panel.pressure_coefficients`: Cp,max = 2 is the Newtonian limit
+        :func:`trailblazer.aero.panel.pressure_coefficients`: Cp,max = 2 is the Newtonian limit
         of the stagnation pressure coefficient as M -> infinity, gamma -> 1).
+
+    Examples
+    --------
+    >>> float(impact_cp(1.0)), float(impact_cp(0.5))  # 2 sin^2: head-on, and at 30 deg
+    (2.0, 0.5)
     """
     cp_max = check_range("cp_max", cp_max, 1e-12, 2.0)
     # a sine: [-1, 1], with room for the rounding of -u . n from unit vectors
@@ -264,6 +270,16 @@ def sphere_segment(alpha_deg, *, radius, cap_half_angle_deg, center_x, moment_ce
         ``eta_0`` in (0, 180) deg.
     cp_max : float
         ``K`` in ``Cp = K sin^2(delta)`` (Cp,max for the note's law, p. 5).
+
+    Examples
+    --------
+    A hemisphere head-on carries ``CA = K / 2`` on its projected area:
+
+    >>> import math
+    >>> c = sphere_segment(0.0, radius=1.0, cap_half_angle_deg=90.0, center_x=1.0,
+    ...                    moment_center_x=0.0, ref_area=math.pi, ref_length=2.0, cp_max=2.0)
+    >>> round(float(c.CA[0]), 12)
+    1.0
     """
     alpha_deg = check_alpha_deg(alpha_deg)
     alpha = np.radians(alpha_deg)
@@ -296,6 +312,52 @@ def sphere_segment(alpha_deg, *, radius, cap_half_angle_deg, center_x, moment_ce
     ca = scale * force_x
     cm = (moment_center_x - center_x) * cn / ref_length
     return Coefficients(alpha_deg, cn, ca, cm)
+
+
+def frustum_generator_moments(theta, x_start, r_start, r_end, moment_center_x):
+    """Moments of the generator of a cone frustum about its axis, for its ring integrals.
+
+    Along the slant length ``s`` of a frustum of half angle ``theta`` starting at
+    ``(x_start, r_start)`` (radius ``r = r_start + s sin(theta)``, station
+    ``x = x_start + s cos(theta)``) up to radius ``r_end``:
+
+    - ``I1 = int r ds``,
+    - ``Ir = int r^2 ds = (r_end^3 - r_start^3) / (3 sin(theta))``,
+    - ``Ix = int (x - x_m) r ds``,
+
+    in closed form. They weight the ring integrals of :func:`cone_frustum` and of
+    :func:`trailblazer.aero.body_laws.frustum_coefficients`.
+
+    Parameters
+    ----------
+    theta : float
+        Half angle, rad, in (0, pi/2).
+    x_start, r_start, r_end, moment_center_x : float
+        Station and radii of the frustum's start and end and the moment centre's station
+        ``x_m``, one length unit.
+
+    Returns
+    -------
+    tuple of float
+        ``(I1, Ir, Ix)``, in that unit squared, cubed and cubed.
+
+    Examples
+    --------
+    A 45-deg cone from its apex to radius 1 (slant length ``sqrt(2)``) has
+    ``I1 = sin(theta) s^2 / 2 = sqrt(2) / 2``, its lateral area over ``2 pi``:
+
+    >>> import math
+    >>> i1, i_r, i_x = frustum_generator_moments(math.radians(45.0), 0.0, 0.0, 1.0, 0.0)
+    >>> bool(round(i1, 12) == round(math.sqrt(2.0) / 2.0, 12))
+    True
+    """
+    st, ct = np.sin(theta), np.cos(theta)
+    slant = (r_end - r_start) / st
+    i1 = r_start * slant + 0.5 * st * slant**2
+    i_r = (r_end**3 - r_start**3) / (3.0 * st)
+    i_x = (x_start - moment_center_x) * i1 + ct * (0.5 * r_start * slant**2
+                                                   + st * slant**3 / 3.0)
+    return i1, i_r, i_x
 
 
 def cone_frustum(alpha_deg, *, half_angle_deg, x_start, r_start, r_end, moment_center_x,
@@ -341,11 +403,7 @@ def cone_frustum(alpha_deg, *, half_angle_deg, x_start, r_start, r_end, moment_c
     cp_max = check_greater("cp_max", cp_max, 0.0)
 
     st, ct = np.sin(theta), np.cos(theta)
-    slant = (r_end - r_start) / st
-    i1 = r_start * slant + 0.5 * st * slant**2
-    i_r = (r_end**3 - r_start**3) / (3.0 * st)
-    i_x = (x_start - moment_center_x) * i1 + ct * (0.5 * r_start * slant**2
-                                                   + st * slant**3 / 3.0)
+    i1, i_r, i_x = frustum_generator_moments(theta, x_start, r_start, r_end, moment_center_x)
     p0, p1 = ring_integrals(st * np.cos(alpha), ct * np.sin(alpha))
     ca = cp_max * st * i1 * p0 / ref_area
     cn = -cp_max * ct * i1 * p1 / ref_area
@@ -467,7 +525,7 @@ def body_alone(alpha_deg, *, half_angle_deg, nose_radius, base_radius, moment_ce
 
 def sphere_cone_coefficients(body, alpha_deg, *, law: PressureLaw, moment_center_x,
                              n_nodes=32) -> BodyCoefficients:
-    """:func:`body_alone` for a :class:`trailblazer.geometry.SphereCone`-like object.
+    """:func:`body_alone` for a :class:`trailblazer.geometry.shapes.SphereCone`-like object.
 
     Any object with ``half_angle_deg``, ``nose_radius`` and ``base_radius`` attributes
     works; ``moment_center_x`` is aft of the nose tip in the body's length unit.

@@ -9,15 +9,18 @@ its ref. 5):
 where sin(delta) = -n . V_hat for the outward unit normal n, and Cp = 0 on faces turned
 away from the flow (sin(delta) <= 0) and on the parts of faces hidden from the free stream
 by another part of the body (the ray from a point upstream, along -V_hat, meets another
-face; see :mod:`trailblazer.raycast`). This is what makes afterbodies in the wake of the
+face; see :mod:`trailblazer.geometry.raycast`). This is what makes afterbodies in the wake of the
 base (nozzle, antenna flare) carry no load until the body is pitched far enough for the
 free stream to reach them.
 
-Two shadow rules (:data:`SHADOW_RULES`): ``"fraction"`` (default) loads the visible part of
+Two shadow rules (:data:`~trailblazer.aero.shadow.SHADOW_RULES`): ``"fraction"`` (default) loads
+the visible part of
 each face, found from its vertex rays, bisection of the shadow edge along its edges and a
-straight cut (:func:`visible_fraction`; second order in the facet size, checked against
+straight cut (:func:`~trailblazer.aero.shadow.visible_fraction`; second order in the facet size,
+checked against
 the exact shadowed integral of :mod:`trailblazer.aero.exact_shadow`); ``"centroid"`` loads a face
-wholly or not at all by the ray from its centroid (:func:`wetted_mask`; first order where a
+wholly or not at all by the ray from its centroid (:func:`~trailblazer.aero.shadow.wetted_mask`;
+first order where a
 shadow edge crosses the surface, kept for comparison).
 
 Selectable pressure laws (``laws=``)
@@ -37,12 +40,13 @@ call would be a silent mistake). Under the fraction rule the lit part's load act
 centroid of the visible part and the wake load at the centroid of the hidden part, so a
 nonzero wake law moves the load point of a partly hidden face accordingly; with a zero wake
 law (the note's) the load point is the visible centroid, as without ``laws``.
-:meth:`LawSet.note` (Cp,max of the same M, gamma) gives the default results bit for bit
+:meth:`~trailblazer.aero.pressure_laws.LawSet.note` (Cp,max of the same M, gamma) gives the default
+results bit for bit
 (tests/test_panel.py); every preset agrees with the exact body-alone theory of
 :mod:`trailblazer.aero.body_laws` within 0.5 % on the figure mesh (tests/test_pressure_laws.py).
 
-Axes and signs (shared with :mod:`trailblazer.newtonian`)
----------------------------------------------------------
+Axes and signs (shared with :mod:`trailblazer.aero.newtonian`)
+--------------------------------------------------------------
 Body axes: x along the axis from the nose tip towards the base (aft), z in the pitch
 plane, y = z cross x. The free-stream velocity direction in body axes is
 
@@ -70,12 +74,12 @@ from trailblazer.aero.convergence import max_relative_error, richardson_extrapol
 from trailblazer.aero.faces import (
     PRESSURE_LAWS,
     FaceGeometry,
-    _check_alpha,
-    _geometry,
-    _sin_delta,
+    alpha_array,
+    as_face_geometry,
     exposed_faces,
     face_geometry,
     flow_direction,
+    sin_delta,
 )
 from trailblazer.aero.pressure_laws import (
     KINDS,
@@ -87,10 +91,10 @@ from trailblazer.aero.pressure_laws import (
 from trailblazer.aero.shadow import (
     SHADOW_RULES,
     RayCache,
-    _check_shadow,
-    _fractions,
-    _wetted,
+    check_shadow_rule,
+    loaded_fractions,
     visible_fraction,
+    wetted_faces,
     wetted_mask,
 )
 from trailblazer.bisection import bisect_switch
@@ -139,18 +143,19 @@ def _check_laws(laws, cp_max):
 def _shadow(geometry, alpha, shadowing, shadow, rays=None):
     """sin(delta) (k, m), loaded fraction (k, m) and visible-part centroids (k, m, 3) or None."""
     v_hat = flow_direction(alpha)
-    s = _sin_delta(geometry, v_hat)
+    s = sin_delta(geometry, v_hat)
     fraction, centroid = _shadow_of(geometry, v_hat, s, shadowing, shadow, rays)
     return s, fraction, centroid
 
 
 def _shadow_of(geometry, v_hat, s, shadowing, shadow, rays):
     """Loaded fraction (k, m) and visible-part centroids (k, m, 3) or None, given sin(delta)
-    ``s`` (k, m) of the flow directions ``v_hat`` (k, 3): :func:`visible_fraction` or
-    :func:`wetted_mask` without computing the facing faces again."""
+    ``s`` (k, m) of the flow directions ``v_hat`` (k, 3):
+    :func:`~trailblazer.aero.shadow.visible_fraction` or
+    :func:`~trailblazer.aero.shadow.wetted_mask` without computing the facing faces again."""
     if shadow == "fraction":
-        return _fractions(geometry, v_hat, s > 0.0, shadowing, rays)
-    return _wetted(geometry, v_hat, s > 0.0, shadowing, rays).astype(float), None
+        return loaded_fractions(geometry, v_hat, s > 0.0, shadowing, rays)
+    return wetted_faces(geometry, v_hat, s > 0.0, shadowing, rays).astype(float), None
 
 
 def _law_loads(geometry, s, fraction, centroid, laws, kinds=None):
@@ -187,7 +192,7 @@ def _loads(geometry, alpha, cp_max, shadowing, shadow, rays=None, laws=None):
         cp, centroid = _law_loads(geometry, s, fraction, centroid, laws)
         return cp, fraction, centroid
     v_hat = flow_direction(alpha)
-    s = _sin_delta(geometry, v_hat)
+    s = sin_delta(geometry, v_hat)
     peak = np.where(geometry.law == "impact", 2.0, cp_max)
     fraction, centroid = _shadow_of(geometry, v_hat, s, shadowing, shadow, rays)
     return _newtonian_cp(s, peak, fraction), fraction, centroid
@@ -212,17 +217,17 @@ def pressure_coefficients(mesh, alpha_deg, cp_max, *, shadowing=True, shadow="fr
     Parameters
     ----------
     mesh : object or FaceGeometry
-        Triangle mesh (see :func:`face_geometry`).
+        Triangle mesh (see :func:`~trailblazer.aero.faces.face_geometry`).
     alpha_deg : float or array_like
         Angle(s) of attack, deg, in [0, 180].
     cp_max : float or None
         Stagnation pressure coefficient for the ``"modified"`` faces, in (0, 2]
-        (:func:`trailblazer.gasdynamics.cp_max`). May be None when ``laws`` is given; a
+        (:func:`trailblazer.flow.gasdynamics.cp_max`). May be None when ``laws`` is given; a
         number must then agree with ``laws.cp_max`` (module docstring).
     shadowing : bool
         Apply ray-cast shadowing.
     shadow : {"fraction", "centroid"}
-        Shadow rule (see :data:`SHADOW_RULES`).
+        Shadow rule (see :data:`~trailblazer.aero.shadow.SHADOW_RULES`).
     laws : trailblazer.aero.pressure_laws.LawSet, optional
         Pressure law per surface kind; None (default) is the note's law on the mesh labels.
 
@@ -240,10 +245,10 @@ def pressure_coefficients(mesh, alpha_deg, cp_max, *, shadowing=True, shadow="fr
     ValueError
         For bad input, or a ``cp_max`` that disagrees with ``laws.cp_max``.
     """
-    geometry = _geometry(mesh)
+    geometry = as_face_geometry(mesh)
     cp_max, laws = _check_laws(laws, cp_max)
-    alpha, scalar = _check_alpha(alpha_deg)
-    cp, _, _ = _loads(geometry, alpha, cp_max, shadowing, _check_shadow(shadow), laws=laws)
+    alpha, scalar = alpha_array(alpha_deg)
+    cp, _, _ = _loads(geometry, alpha, cp_max, shadowing, check_shadow_rule(shadow), laws=laws)
     return cp[0] if scalar else cp
 
 def _integrate(geometry, cp, centroid, moment_center_x, ref_area, ref_length, mask=None):
@@ -314,7 +319,8 @@ def coefficients(mesh, alpha_deg, cp_max, moment_center_x, ref_area, ref_length,
     Parameters
     ----------
     mesh : object or FaceGeometry
-        Triangle mesh with per-face ``law`` and ``component`` (see :func:`face_geometry`),
+        Triangle mesh with per-face ``law`` and ``component`` (see
+        :func:`~trailblazer.aero.faces.face_geometry`),
         x aft along the axis from the nose tip.
     alpha_deg : float or array_like
         Angle(s) of attack, deg, in [0, 180].
@@ -332,11 +338,14 @@ def coefficients(mesh, alpha_deg, cp_max, moment_center_x, ref_area, ref_length,
         Apply ray-cast shadowing (default True).
     shadow : {"fraction", "centroid"}
         Shadow rule: ``"fraction"`` (default) loads the visible part of each face
-        (:func:`visible_fraction`, second order); ``"centroid"`` loads a face wholly or not
-        at all by its centroid's ray (:func:`wetted_mask`, first order near shadow edges).
+        (:func:`~trailblazer.aero.shadow.visible_fraction`, second order); ``"centroid"`` loads a
+        face wholly or not
+        at all by its centroid's ray (:func:`~trailblazer.aero.shadow.wetted_mask`, first order
+        near shadow edges).
     rays : callable, optional
-        Ray caster factory of both rules (see :func:`visible_fraction` and
-        :func:`wetted_mask`; :class:`trailblazer.aero.shadow.RayCache` reuses grids).
+        Ray caster factory of both rules (see :func:`~trailblazer.aero.shadow.visible_fraction` and
+        :func:`~trailblazer.aero.shadow.wetted_mask`; :class:`trailblazer.aero.shadow.RayCache`
+        reuses grids).
     laws : trailblazer.aero.pressure_laws.LawSet, optional
         Pressure law per surface kind (module docstring); None (default) keeps the note's
         law on the mesh's ``law`` labels, unchanged.
@@ -355,11 +364,11 @@ def coefficients(mesh, alpha_deg, cp_max, moment_center_x, ref_area, ref_length,
     ValueError
         For bad input, or a ``cp_max`` that disagrees with ``laws.cp_max``.
     """
-    geometry = _geometry(mesh)
+    geometry = as_face_geometry(mesh)
     cp_max, laws = _check_laws(laws, cp_max)
     reference = _check_reference(moment_center_x, ref_area, ref_length)
-    alpha, scalar = _check_alpha(alpha_deg)
-    cp, fraction, centroid = _loads(geometry, alpha, cp_max, shadowing, _check_shadow(shadow),
+    alpha, scalar = alpha_array(alpha_deg)
+    cp, fraction, centroid = _loads(geometry, alpha, cp_max, shadowing, check_shadow_rule(shadow),
                                     rays, laws)
     return _result(geometry, alpha, scalar, cp, fraction, centroid, *reference)
 
@@ -389,10 +398,10 @@ def coefficients_by_law(mesh, alpha_deg, laws, moment_center_x, ref_area, ref_le
         raise ValueError(f"laws must have distinct names, got {[x.name for x in laws]}")
     for law in named.values():
         _check_laws(law, None)
-    geometry = _geometry(mesh)
+    geometry = as_face_geometry(mesh)
     reference = _check_reference(moment_center_x, ref_area, ref_length)
-    alpha, scalar = _check_alpha(alpha_deg)
-    s, fraction, centroid = _shadow(geometry, alpha, shadowing, _check_shadow(shadow), rays)
+    alpha, scalar = alpha_array(alpha_deg)
+    s, fraction, centroid = _shadow(geometry, alpha, shadowing, check_shadow_rule(shadow), rays)
     kinds = panel_kinds(geometry.law, geometry.component, geometry.normal)
     out = {}
     for name, law in named.items():
@@ -408,7 +417,7 @@ def _component_wetted(geometry, mask_faces, alpha_deg, shadowing, shadow, rays=N
     facing face is reached (the loaded fraction of such a face is positive).
     """
     v_hat = flow_direction(float(alpha_deg))
-    s = _sin_delta(geometry, v_hat[None, :])[0]
+    s = sin_delta(geometry, v_hat[None, :])[0]
     idx = np.nonzero(mask_faces & (s > 0.0))[0]
     if len(idx) == 0:
         return False
@@ -436,7 +445,7 @@ def onset_alpha_deg(mesh, component="antenna", *, alpha_min_deg=0.0, alpha_max_d
     Parameters
     ----------
     mesh : object or FaceGeometry
-        Triangle mesh (see :func:`face_geometry`).
+        Triangle mesh (see :func:`~trailblazer.aero.faces.face_geometry`).
     component : str
         Component name, e.g. ``"antenna"`` or ``"nozzle"``.
     alpha_min_deg, alpha_max_deg : float
@@ -451,7 +460,7 @@ def onset_alpha_deg(mesh, component="antenna", *, alpha_min_deg=0.0, alpha_max_d
     shadow : {"fraction", "centroid"}
         Which points of a face must be reached (see above).
     rays : callable, optional
-        Ray caster factory (see :func:`wetted_mask`); a
+        Ray caster factory (see :func:`~trailblazer.aero.shadow.wetted_mask`); a
         :class:`trailblazer.aero.shadow.RayCache` shared by the onsets of both rules on one
         mesh builds the grid of each scanned angle once.
 
@@ -467,7 +476,7 @@ def onset_alpha_deg(mesh, component="antenna", *, alpha_min_deg=0.0, alpha_max_d
     ValueError
         If the component is not in the mesh or an angle is out of range.
     """
-    geometry = _geometry(mesh)
+    geometry = as_face_geometry(mesh)
     names = sorted(set(geometry.component.tolist()))
     if component not in names:
         raise ValueError(f"component must be one of {names}, got {component!r}")
@@ -475,7 +484,7 @@ def onset_alpha_deg(mesh, component="antenna", *, alpha_min_deg=0.0, alpha_max_d
     hi = check_range("alpha_max_deg", alpha_max_deg, lo, 180.0, unit="deg")
     step = check_greater("step_deg", step_deg, 0.0)
     tol = check_greater("tol_deg", tol_deg, 0.0)
-    shadow = _check_shadow(shadow)
+    shadow = check_shadow_rule(shadow)
     mask = geometry.component == component
 
     def loaded(alpha):
@@ -498,14 +507,14 @@ def shielded_fraction(mesh, alpha_deg, component="antenna"):
     """Area fraction of a mesh component that the free stream does not reach.
 
     Uses the panel method's visible fraction of each face
-    (:func:`trailblazer.panel.visible_fraction`: the part of a face that faces the flow and
+    (:func:`trailblazer.aero.shadow.visible_fraction`: the part of a face that faces the flow and
     that no other part of the body hides, located on the face by its vertex rays and edge
     bisection). Faces turned away from the flow count as not reached, so the fraction is 1
     when the whole component lies in the shadow of the body.
 
     Parameters
     ----------
-    mesh : trailblazer.mesh.TriMesh
+    mesh : trailblazer.geometry.mesh.TriMesh
     alpha_deg : float
         Angle of attack, deg, in [0, 180].
     component : str

@@ -18,7 +18,7 @@ Surface kinds (:data:`KINDS`)
 antenna skirt). :func:`panel_kinds` maps the panel mesh's labels to these kinds.
 
 Windward laws (``sin(delta) > 0``, face seen by the free stream), :data:`WINDWARD_LAWS`
---------------------------------------------------------------------------------------
+---------------------------------------------------------------------------------------
 - ``"impact"``: ``Cp = 2 sin^2 delta`` (Newton; the note's law on the frustum).
 - ``"modified"``: ``Cp = Cp,max sin^2 delta``, Cp,max the Rayleigh-pitot stagnation value
   (Lees 1955; the note's law on the nose and flat faces).
@@ -38,7 +38,7 @@ few tenths of Cp in the note's air test, more for the wedge than for the cone) a
 into the coefficients.
 
 Leeward laws (``sin(delta) <= 0``, face turned away from the flow), :data:`LEEWARD_LAWS`
--------------------------------------------------------------------------------------
+----------------------------------------------------------------------------------------
 - ``"zero"``: ``Cp = 0`` (the Newtonian shadow; the note's choice).
 - ``"prandtl_meyer"``: Prandtl-Meyer expansion of the free stream by the turn ``-delta``,
   down to the vacuum limit ``-2 / (gamma M^2)``
@@ -94,9 +94,13 @@ __all__ = [
     "surface_cp", "surface_cp_fraction", "panel_kinds",
 ]
 
+#: Surface kinds, each with its own :class:`SurfaceLaw`.
 KINDS = ("nose", "frustum", "flat", "afterbody_frustum", "afterbody_flat")
+#: Laws on faces the free stream meets (module docstring).
 WINDWARD_LAWS = ("impact", "modified", "tangent_cone", "tangent_wedge")
+#: Laws on faces turned away from the flow (module docstring).
 LEEWARD_LAWS = ("zero", "prandtl_meyer", "vacuum", "base_pressure")
+#: Laws on faces that face the flow but are hidden (module docstring).
 WAKE_LAWS = ("zero", "vacuum", "base_pressure")
 
 #: Allowed (windward, leeward, wake) laws per surface kind.

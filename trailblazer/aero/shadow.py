@@ -15,7 +15,7 @@ from collections import OrderedDict
 
 import numpy as np
 
-from trailblazer.aero.faces import _check_alpha, _geometry, _sin_delta, flow_direction
+from trailblazer.aero.faces import alpha_array, as_face_geometry, flow_direction, sin_delta
 from trailblazer.geometry.raycast import ParallelRays
 
 __all__ = ["SHADOW_RULES", "wetted_mask", "visible_fraction", "RayCache"]
@@ -31,7 +31,8 @@ _EDGE_BISECTIONS = 16
 _MAX_SPLITS = 3
 
 
-def _check_shadow(shadow):
+def check_shadow_rule(shadow):
+    """``shadow`` if it is one of :data:`SHADOW_RULES`, else ValueError naming it."""
     if shadow not in SHADOW_RULES:
         raise ValueError(f"shadow must be one of {SHADOW_RULES}, got {shadow!r}")
     return shadow
@@ -40,12 +41,13 @@ def wetted_mask(mesh, alpha_deg, *, shadowing=True, rays=None):
     """Faces that face the flow and whose centroid the free stream reaches (centroid rule).
 
     This is the all-or-nothing test of the ``"centroid"`` shadow rule; the default
-    ``"fraction"`` rule of :func:`coefficients` uses :func:`visible_fraction` instead.
+    ``"fraction"`` rule of :func:`~trailblazer.aero.panel.coefficients` uses
+    :func:`visible_fraction` instead.
 
     Parameters
     ----------
     mesh : object or FaceGeometry
-        Triangle mesh (see :func:`face_geometry`).
+        Triangle mesh (see :func:`~trailblazer.aero.faces.face_geometry`).
     alpha_deg : float or array_like
         Angle(s) of attack, deg, in [0, 180].
     shadowing : bool
@@ -53,21 +55,21 @@ def wetted_mask(mesh, alpha_deg, *, shadowing=True, rays=None):
     rays : callable, optional
         Ray caster factory ``rays(direction, vertices, faces)`` returning an object with
         ``occluded(points, *, self_faces=None)``; default
-        :class:`trailblazer.raycast.ParallelRays` (:class:`RayCache` reuses its grids).
+        :class:`trailblazer.geometry.raycast.ParallelRays` (:class:`RayCache` reuses its grids).
 
     Returns
     -------
     numpy.ndarray of bool, shape (m,) or (k, m)
         True where the face is loaded.
     """
-    geometry = _geometry(mesh)
-    alpha, scalar = _check_alpha(alpha_deg)
+    geometry = as_face_geometry(mesh)
+    alpha, scalar = alpha_array(alpha_deg)
     v_hat = flow_direction(alpha)
-    facing = _wetted(geometry, v_hat, _sin_delta(geometry, v_hat) > 0.0, shadowing, rays)
+    facing = wetted_faces(geometry, v_hat, sin_delta(geometry, v_hat) > 0.0, shadowing, rays)
     return facing[0] if scalar else facing
 
 
-def _wetted(geometry, v_hat, facing, shadowing, rays=None):
+def wetted_faces(geometry, v_hat, facing, shadowing, rays=None):
     """:func:`wetted_mask` (k, m) from the flow directions and the facing faces (changed)."""
     if shadowing:
         for k in range(len(v_hat)):
@@ -217,7 +219,8 @@ def visible_fraction(mesh, alpha_deg, *, shadowing=True, rays=None):
     """Area fraction of each face that faces the flow and is reached by the free stream.
 
     The ``"fraction"`` shadow rule: a face turned away from the flow has fraction 0; a face
-    on a supporting plane of the mesh (:func:`exposed_faces`) that faces the flow has 1;
+    on a supporting plane of the mesh (:func:`~trailblazer.aero.faces.exposed_faces`) that faces
+    the flow has 1;
     every other facing face has its vertices ray-cast upstream, and a face whose vertices
     disagree is cut along the straight line between the shadow edge's crossings of its two
     edges (found by bisection along the edges). The cut misses the curved shadow edge by
@@ -226,14 +229,14 @@ def visible_fraction(mesh, alpha_deg, *, shadowing=True, rays=None):
     Parameters
     ----------
     mesh : object or FaceGeometry
-        Triangle mesh (see :func:`face_geometry`).
+        Triangle mesh (see :func:`~trailblazer.aero.faces.face_geometry`).
     alpha_deg : float or array_like
         Angle(s) of attack, deg, in [0, 180].
     shadowing : bool
         If False, the fraction is 1 on every face that faces the flow.
     rays : callable, optional
         Ray caster factory ``rays(direction, vertices, faces)`` returning an object with
-        ``occluded(points)``; default :class:`trailblazer.raycast.ParallelRays` (another
+        ``occluded(points)``; default :class:`trailblazer.geometry.raycast.ParallelRays` (another
         engine can be swapped in to compare, as ``benchmarks/bench_panel.py`` does).
 
     Returns
@@ -244,15 +247,15 @@ def visible_fraction(mesh, alpha_deg, *, shadowing=True, rays=None):
         Centroid of the visible part (the face centroid where it is wholly visible or
         hidden), mesh length unit.
     """
-    geometry = _geometry(mesh)
-    alpha, scalar = _check_alpha(alpha_deg)
+    geometry = as_face_geometry(mesh)
+    alpha, scalar = alpha_array(alpha_deg)
     v_hat = flow_direction(alpha)
-    fraction, centroid = _fractions(geometry, v_hat, _sin_delta(geometry, v_hat) > 0.0,
+    fraction, centroid = loaded_fractions(geometry, v_hat, sin_delta(geometry, v_hat) > 0.0,
                                     shadowing, rays)
     return (fraction[0], centroid[0]) if scalar else (fraction, centroid)
 
 
-def _fractions(geometry, v_hat, facing, shadowing, rays=None):
+def loaded_fractions(geometry, v_hat, facing, shadowing, rays=None):
     """:func:`visible_fraction` (k, m) and (k, m, 3) from the flow directions and the facing
     faces."""
     fraction = facing.astype(float)

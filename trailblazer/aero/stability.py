@@ -1,14 +1,14 @@
 """Derived static-stability results from any coefficient table CN, CA, Cm(alpha).
 
-Works for the exact theory (:mod:`trailblazer.newtonian`), the panel method and digitised
+Works for the exact theory (:mod:`trailblazer.aero.newtonian`), the panel method and digitised
 measurements alike: the inputs are plain arrays on an increasing angle-of-attack grid in
 degrees; slopes are returned per radian. Sign conventions are those of
-:mod:`trailblazer.newtonian` (Cm positive nose up): a trim ``Cm = 0`` is statically stable
+:mod:`trailblazer.aero.newtonian` (Cm positive nose up): a trim ``Cm = 0`` is statically stable
 when ``dCm/dalpha < 0`` there.
 
 The ``search_*`` functions work on a callable instead of a table: ``function(alpha_deg)``
 takes a 1-D array of angles in degrees and returns the coefficient there (for instance a
-closure around :func:`trailblazer.panel.coefficients` on one fixed mesh). They scan a fixed
+closure around :func:`trailblazer.aero.panel.coefficients` on one fixed mesh). They scan a fixed
 grid of their own and refine by a bounded scalar search or root finding, so their result does
 not depend on the angle grid a caller tabulates for plotting.
 
@@ -297,7 +297,7 @@ def search_maximum(function, lo_deg, hi_deg, step_deg=1.0, xatol_deg=1e-3):
     """Angle (deg) and value of the largest ``function(alpha)`` on ``[lo_deg, hi_deg]``.
 
     The function is scanned in steps of at most ``step_deg``; around the largest scanned
-    value a bounded Brent search (:func:`scipy.optimize.minimize_scalar`, method
+    value a bounded Brent search (``scipy.optimize.minimize_scalar``, method
     ``"bounded"``, on minus the function) refines the angle to ``xatol_deg``. A panel-method
     curve has small kinks where facets change from shadowed to wetted, so the refined point is
     kept only if it is not below the best scanned point.
@@ -336,7 +336,7 @@ def search_first_exceedance_deg(function, threshold, lo_deg, hi_deg, step_deg=1.
     """Smallest angle (deg) in ``[lo_deg, hi_deg]`` at which ``function(alpha) > threshold``.
 
     The first scan point above the threshold brackets the crossing with its predecessor;
-    Brent's root finder (:func:`scipy.optimize.brentq`) then locates ``function = threshold``
+    Brent's root finder (``scipy.optimize.brentq``) then locates ``function = threshold``
     to ``xtol_deg``. It also converges on a jump (a facet of a panel mesh becoming wetted),
     to the angle of the jump. The table analogue is :func:`effect_onset_alpha_deg`.
 
@@ -390,7 +390,7 @@ def search_trims(function, lo_deg=0.0, hi_deg=180.0, step_deg=1.0, atol=1e-6,
 
     The function is scanned in steps of at most ``step_deg``. Two or more consecutive scan
     points with ``|Cm| <= atol`` form a neutral range (as in :func:`trim_points`); a sign
-    change between neighbours is refined by :func:`scipy.optimize.brentq` to ``xtol_deg``; a
+    change between neighbours is refined by ``scipy.optimize.brentq`` to ``xtol_deg``; a
     single scan point with ``|Cm| <= atol`` is a trim at that angle. Static stability is
     decided by the direction of the moment on either side, which kinks of a panel curve
     cannot upset: stable when Cm is positive (nose up) below the trim and negative above

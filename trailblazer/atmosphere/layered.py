@@ -295,6 +295,14 @@ def ardc1959(altitude_m) -> AtmosphereState:
     """ARDC 1959 model atmosphere at geometric altitude ``altitude_m`` (m); SI outputs.
 
     See the module notes for the definition and for which layers are confirmed.
+
+    Examples
+    --------
+    Sea level of the ARDC 1959 table (288.16 K, 101 325 Pa, 1.2250 kg/m^3):
+
+    >>> s = ardc1959(0.0)
+    >>> s.temperature_K, s.pressure_Pa, round(s.density_kg_m3, 4)
+    (288.16, 101325.0, 1.225)
     """
     return model_atmosphere(altitude_m, ARDC_1959)
 

@@ -6,6 +6,7 @@ ref. 7 (Kennedy, Fields and Seidman, GASL TR 256, 1961), which we do not have (p
 module estimates the same angle in two steps:
 
 1. the state of the gas that arrives at the shoulder (:class:`ShoulderState`), either
+
    - **sharp-cone edge gas** (:func:`sharp_cone_shoulder_state`): the Taylor-Maccoll surface
      state of a sharp cone, i.e. gas that crossed the weak conical shock; nose bluntness
      ignored; or
@@ -13,10 +14,11 @@ module estimates the same angle in two steps:
      normal part of the bow shock ahead of the blunt nose (the entropy layer), expanded
      isentropically from the stagnation state behind a normal shock to the local surface
      pressure;
+
 2. a Prandtl-Meyer expansion around the shoulder from the local pressure to the base
    pressure (:func:`shoulder_turn_angle`); the turn is measured from the cone generator, as
    the physical boundary angle of
-   :meth:`trailblazer.geometry.Configuration.physical_boundary_angle_deg`.
+   :meth:`trailblazer.geometry.shapes.Configuration.physical_boundary_angle_deg`.
 
 The base pressure is an input; :func:`base_pressure_ratio_local_rule` and
 :func:`base_pressure_ratio_high_mach` give the two readings of the
@@ -144,7 +146,7 @@ def newtonian_cone_pressure_ratio(mach, cone_half_angle_rad, gamma=1.4):
     """Cone-surface pressure p_c / p_inf from modified Newtonian theory at zero incidence.
 
     p_c / p_inf = 1 + Cp,max sin^2(theta_c) gamma M^2 / 2, with Cp,max from the Rayleigh
-    pitot formula (:func:`trailblazer.gasdynamics.cp_max`; Lees 1955). At theta_c = 90 deg it
+    pitot formula (:func:`trailblazer.flow.gasdynamics.cp_max`; Lees 1955). At theta_c = 90 deg it
     equals the pitot pressure p02 / p_inf.
 
     Parameters
@@ -171,7 +173,7 @@ def sharp_cone_shoulder_state(mach, cone_half_angle_rad, gamma=1.4):
 
     The nose bluntness and its entropy layer are ignored; the state is the asymptote far
     downstream on a blunted cone, once the entropy layer has been swallowed by the boundary
-    layer. Uses :func:`trailblazer.gasdynamics.cone_flow`.
+    layer. Uses :func:`trailblazer.flow.gasdynamics.cone_flow`.
 
     Parameters
     ----------
@@ -292,7 +294,7 @@ def base_pressure_ratio_for_turn(state, turn_angle_rad):
     """Base pressure p_b / p_inf at which the shoulder flow turns by ``turn_angle_rad``.
 
     Inverse of :func:`shoulder_turn_angle`: M_b = nu^-1(nu(M_e) + turn)
-    (:func:`trailblazer.gasdynamics.inverse_prandtl_meyer`), p_b = p0_e / (p0 / p)(M_b).
+    (:func:`trailblazer.flow.gasdynamics.inverse_prandtl_meyer`), p_b = p0_e / (p0 / p)(M_b).
 
     Parameters
     ----------

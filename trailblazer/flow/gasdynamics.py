@@ -70,6 +70,16 @@ def cp_max(mach, gamma=1.4):
     -------
     numpy.ndarray or float
         Cp,max.
+
+    Examples
+    --------
+    The note's air tunnel, M = 6.8, and the limit of infinite Mach number (Rayleigh's pitot
+    formula, 1.8394 for gamma = 1.4):
+
+    >>> round(float(cp_max(6.8)), 4)
+    1.8228
+    >>> round(float(cp_max(1e300)), 4)
+    1.8394
     """
     mach = check_finite("mach", mach)
     check_broadcast(mach=mach, gamma=gamma)
@@ -119,6 +129,11 @@ def stagnation_temperature_ratio(mach, gamma=1.4):
     -------
     float or numpy.ndarray
         T0 / T. NACA Report 1135 (1953), eq. 43.
+
+    Examples
+    --------
+    >>> round(float(stagnation_temperature_ratio(2.0)), 12)  # 1 + 0.2 * 4
+    1.8
     """
     mach, gamma = _mach_gamma(mach, gamma)
     return 1.0 + 0.5 * (gamma - 1.0) * np.square(mach)
@@ -192,6 +207,11 @@ def normal_shock_pressure_ratio(mach, gamma=1.4):
 
     p2 / p1 = (2 gamma M1^2 - (gamma - 1)) / (gamma + 1), NACA Report 1135, eq. 93.
     Arguments as :func:`normal_shock_mach`.
+
+    Examples
+    --------
+    >>> float(normal_shock_pressure_ratio(2.0))  # (2 1.4 4 - 0.4) / 2.4
+    4.5
     """
     mach, gamma = _supersonic(mach, gamma)
     return (2.0 * gamma * np.square(mach) - (gamma - 1.0)) / (gamma + 1.0)
@@ -248,6 +268,14 @@ def prandtl_meyer_angle(mach, gamma=1.4):
     -------
     float or numpy.ndarray
         nu in radians (0 at M = 1, tends to (sqrt((g+1)/(g-1)) - 1) pi / 2 as M -> inf).
+
+    Examples
+    --------
+    The tabulated 26.38 deg at M = 2 (NACA Report 1135):
+
+    >>> import math
+    >>> round(math.degrees(float(prandtl_meyer_angle(2.0))), 2)
+    26.38
     """
     mach, gamma = _mach_gamma(mach, gamma, lower=1.0)
     root = np.sqrt(np.square(mach) - 1.0)

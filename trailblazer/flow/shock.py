@@ -14,7 +14,7 @@ J. D. Anderson, *Hypersonic and High-Temperature Gas Dynamics* (2nd ed., AIAA 20
 section 5.4). Lengths here are ratios to the nose radius R (or in the unit of R).
 
 The Newtonian sonic point (:func:`sonic_inclination_deg`) marks where the subsonic
-region behind the bow shock ends along the surface; :mod:`trailblazer.flowfield` uses it
+region behind the bow shock ends along the surface; :mod:`trailblazer.aero.bowshock` uses it
 to find the effective blunt body of a body at angle of attack.
 """
 

@@ -48,6 +48,7 @@ SUTHERLAND_BETA = 1.458e-6
 SUTHERLAND_TEMPERATURE_K = 110.4
 """Sutherland constant S of air, K (U.S. Standard Atmosphere 1962/1976)."""
 
+#: The viscosity laws of air :func:`air_viscosity` accepts.
 AIR_LAWS = ("sutherland", "linear", "hirschel")
 HELIUM_LAWS = ("bird_vhs", "power_0647")
 

@@ -2,8 +2,8 @@
 
 The note gives, for each tunnel, the Mach number, stagnation pressure and temperature and a
 Reynolds number per foot (p. 4). This module recomputes the free stream from the first three
-with perfect-gas isentropic relations (:mod:`trailblazer.gasdynamics`) and a viscosity law
-(:mod:`trailblazer.transport`), so the note's Reynolds numbers can be checked and their
+with perfect-gas isentropic relations (:mod:`trailblazer.flow.gasdynamics`) and a viscosity law
+(:mod:`trailblazer.flow.transport`), so the note's Reynolds numbers can be checked and their
 sensitivity to the Mach accuracy (+/- 0.05 air, +/- 0.2 helium, p. 4) and to the viscosity
 law shown.
 
@@ -44,7 +44,7 @@ class Gas:
     Attributes
     ----------
     name : str
-        ``"air"`` or ``"helium"`` (selects the viscosity laws of :mod:`trailblazer.transport`).
+        ``"air"`` or ``"helium"`` (selects the viscosity laws of :mod:`trailblazer.flow.transport`).
     gamma : float
         Ratio of specific heats.
     gas_constant_J_kg_K : float
@@ -82,7 +82,7 @@ class TunnelCondition:
 
     def __post_init__(self):
         if not isinstance(self.gas, Gas):
-            raise ValueError(f"gas must be a trailblazer.tunnel.Gas instance (e.g. AIR or "
+            raise ValueError(f"gas must be a trailblazer.flow.tunnel.Gas instance (e.g. AIR or "
                              f"HELIUM), got {self.gas!r}")
         check_greater("mach", self.mach, 1.0)
         check_greater("stagnation_pressure_Pa", self.stagnation_pressure_Pa, 0.0)
@@ -156,7 +156,7 @@ def free_stream(condition: TunnelCondition, viscosity_law=None) -> FreeStream:
     ----------
     condition : TunnelCondition
     viscosity_law : str, optional
-        A law of :data:`trailblazer.transport.AIR_LAWS` or ``HELIUM_LAWS``; default the
+        A law of :data:`trailblazer.flow.transport.AIR_LAWS` or ``HELIUM_LAWS``; default the
         gas's default (Sutherland for air, Bird's VHS for helium).
 
     Returns

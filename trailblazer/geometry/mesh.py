@@ -1,6 +1,6 @@
 """Closed triangulated surfaces of the three configurations, for the Newtonian panel method.
 
-A configuration's outline (:meth:`trailblazer.geometry.Configuration.segments`, from the
+A configuration's outline (:meth:`trailblazer.geometry.shapes.Configuration.segments`, from the
 nose tip to the aft axis with the solid on its right) is revolved about the x axis. Every
 outline point off the axis becomes a ring of ``n_around`` vertices, points on the axis become
 single pole vertices, so the surface is watertight by construction; the body, the nozzle and
@@ -167,7 +167,7 @@ def revolve(config: Configuration, n_around: int = 96, n_along: int = 48) -> Tri
 
     Parameters
     ----------
-    config : trailblazer.geometry.Configuration
+    config : trailblazer.geometry.shapes.Configuration
     n_around : int
         Vertices per ring, an integer >= 3.
     n_along : int

@@ -170,7 +170,7 @@ def to_wind_frame(x, z, alpha_deg):
     """Rotate body-axis points (x aft, z up) into wind axes (X along the free stream).
 
     X = x cos(alpha) + z sin(alpha), Z = -x sin(alpha) + z cos(alpha): the body-axis flow
-    direction (cos alpha, sin alpha) of :func:`trailblazer.panel.flow_direction` maps to
+    direction (cos alpha, sin alpha) of :func:`trailblazer.aero.faces.flow_direction` maps to
     (1, 0); the nose tip stays at the origin.
 
     Parameters
@@ -187,7 +187,7 @@ def to_wind_frame(x, z, alpha_deg):
     return x * c + z * s, -x * s + z * c
 
 
-def _edges(xw, zw):
+def polygon_edges(xw, zw):
     """Edge start, end, outward unit normal (clockwise polygon), midpoints."""
     xa, za = xw, zw
     xb, zb = np.roll(xw, -1), np.roll(zw, -1)
@@ -198,7 +198,7 @@ def _edges(xw, zw):
     return xa, za, xb, zb, nx, nz, 0.5 * (xa + xb), 0.5 * (za + zb)
 
 
-def _shielded(xa, za, xb, zb, xm, zm, candidates):
+def shielded_edges(xa, za, xb, zb, xm, zm, candidates):
     """For candidate edges: does the ray from the midpoint upstream (-X) meet another edge?"""
     idx = np.nonzero(candidates)[0]
     out = np.zeros(len(xa), dtype=bool)
@@ -234,10 +234,10 @@ def surface_regions(outline: Outline, alpha_deg):
         shielded), ``component``.
     """
     xw, zw = to_wind_frame(outline.x, outline.z, alpha_deg)
-    xa, za, xb, zb, nx, nz, xm, zm = _edges(xw, zw)
+    xa, za, xb, zb, nx, nz, xm, zm = polygon_edges(xw, zw)
     sin_delta = np.clip(-nx, -1.0, 1.0)
     facing = sin_delta > 1e-12
-    shielded = _shielded(xa, za, xb, zb, xm, zm, facing)
+    shielded = shielded_edges(xa, za, xb, zb, xm, zm, facing)
     return {
         "X": xw,
         "Z": zw,
@@ -273,7 +273,7 @@ def impact_onset_alpha_deg(outline: Outline, component="antenna", *, alpha_min_d
     Bisection on :func:`surface_regions` between an angle where no edge of the component
     is in the impact region and one where some edge is (straight free-stream rays, the
     Newtonian picture). Compare with
-    :meth:`trailblazer.geometry.Configuration.physical_boundary_angle_deg`
+    :meth:`trailblazer.geometry.shapes.Configuration.physical_boundary_angle_deg`
     (``reference="axis"``).
 
     Parameters

@@ -101,7 +101,7 @@ class RateDamping:
 
 @dataclass(frozen=True)
 class Drag:
-    """Drag along the air-relative velocity, F = -q S CD v / |v| with q = rho |v|^2 / 2.
+    """Drag along the air-relative velocity, ``F = -q S CD v / |v|`` with ``q = rho |v|^2 / 2``.
 
     No lift and no side force; no moment unless ``damping`` adds the rate-damping moments
     of :class:`RateDamping` (its forces are zero). This is the aerodynamic model of the

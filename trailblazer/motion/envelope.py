@@ -6,7 +6,7 @@ of the sampled total angle, each refined by a parabola through the sample and it
 neighbours; the envelope at a given altitude is the linear interpolation of those points.
 
 An oscillation of amplitude A and angular frequency w riding on a slow change of rate s
-reverses the sampled angle only while A w > |s|. Once it has decayed below that, the angle
+reverses the sampled angle only while ``A w > |s|``. Once it has decayed below that, the angle
 is monotonic between samples, the envelope has no more points and its maximum and minimum
 coincide with the angle itself: :func:`non_oscillating_tail` returns that stretch.
 """

@@ -7,7 +7,7 @@ with a quaternion instead of Euler angles so that no attitude is singular:
 
 Translational equations in the inertial (ECI) frame, ``dv/dt = g(r) + C(q) F_b / m``;
 attitude ``dq/dt = q * (0, omega) / 2`` (the attitude is taken from ``q / |q|``, so the
-drift of |q| never enters the physics; outputs are normalised); rotation by Euler's equations
+drift of ``|q|`` never enters the physics; outputs are normalised); rotation by Euler's equations
 about principal axes. The air moves with the rotating planet plus an optional wind
 (:mod:`~trailblazer.motion.wind`); aerodynamic forces see the air-relative velocity.
 
@@ -139,7 +139,7 @@ class IntegratorSettings:
     max_step_s : float
         Largest step, s.
     max_rate_rad_s : float
-        Guard: stop when |omega| exceeds this (runaway rates), rad/s.
+        Guard: stop when ``|omega|`` exceeds this (runaway rates), rad/s.
     max_steps : int
         Guard: stop after this many accepted steps (a run that crawls, e.g. a stiff or
         diverging model); also the largest ``duration_s / max_step_s`` a

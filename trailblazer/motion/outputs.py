@@ -28,6 +28,7 @@ from trailblazer.units import FT, KNOT, LBF, LBF_FT2, RANKINE, SLUG_FT3
 
 __all__ = ["COLUMNS", "time_history"]
 
+#: Column name -> description with unit of the :func:`time_history` table.
 COLUMNS = {
     "time": "simulation time, s",
     "eiPosition_ft_X": "position in the inertial (ECI) frame, x, ft",

@@ -95,6 +95,7 @@ class Planet:
         return self.flattening * (2.0 - self.flattening)
 
 
+#: The rotating WGS-84 ellipsoid with J2 gravity.
 WGS84_J2 = Planet(
     name="wgs84_j2",
     gm_m3_s2=3.986004418e14,
@@ -104,6 +105,7 @@ WGS84_J2 = Planet(
     rotation_rate_rad_s=7.292115e-5,
 )
 
+#: The spherical, non-rotating inverse-square Earth of NASA TN D-641 (the note's ref. 16).
 SPHERICAL_TN_D641 = Planet(
     name="spherical_tn_d641",
     gm_m3_s2=1.4076443110e16 * FT**3,
@@ -114,12 +116,14 @@ SPHERICAL_TN_D641 = Planet(
 NESC_ROUND_GM_FT3_S2 = 1.4076443110e16
 NESC_ROUND_RADIUS_FT = 20902255.199
 
+#: The NESC round Earth without rotation (check-cases 4 and 5).
 NESC_ROUND_NONROTATING = Planet(
     name="nesc_round_nonrotating",
     gm_m3_s2=NESC_ROUND_GM_FT3_S2 * FT**3,
     equatorial_radius_m=NESC_ROUND_RADIUS_FT * FT,
 )
 
+#: The NESC round Earth, rotating at the WGS-84 rate.
 NESC_ROUND_ROTATING = Planet(
     name="nesc_round_rotating",
     gm_m3_s2=NESC_ROUND_GM_FT3_S2 * FT**3,
@@ -127,6 +131,7 @@ NESC_ROUND_ROTATING = Planet(
     rotation_rate_rad_s=7.292115e-5,
 )
 
+#: Every predefined planet by its ``name`` (what a scenario file may name).
 PLANETS = {p.name: p for p in (WGS84_J2, SPHERICAL_TN_D641, NESC_ROUND_NONROTATING,
                                NESC_ROUND_ROTATING)}
 
@@ -136,8 +141,8 @@ def gravity_acceleration(planet: Planet, r):
 
     Point mass plus the J2 zonal term, valid in ECI or ECEF since both share the z axis:
 
-    g = -GM r / |r|^3 [1 + 3/2 J2 (a/|r|)^2 (1 - 5 z^2/|r|^2)] for x and y, and
-    g_z = -GM z / |r|^3 [1 + 3/2 J2 (a/|r|)^2 (3 - 5 z^2/|r|^2)]
+    ``g = -GM r / |r|^3 [1 + 3/2 J2 (a/|r|)^2 (1 - 5 z^2/|r|^2)]`` for x and y, and
+    ``g_z = -GM z / |r|^3 [1 + 3/2 J2 (a/|r|)^2 (3 - 5 z^2/|r|^2)]``
     (e.g. Vallado, *Fundamentals of Astrodynamics and Applications*, 4th ed., eq. 8-26).
 
     Parameters

@@ -1,7 +1,7 @@
 """The environment tables of a scenario file: ``[planet]``, ``[atmosphere]``, ``[wind]``,
 and the ``drag`` model of ``[aero]``.
 
-Each function takes the table's reader (:class:`trailblazer.motion.scenario._Reader`: typed,
+Each function takes the table's reader (``trailblazer.motion.scenario._Reader``: typed,
 range-checked access that names the file and the dotted key in its errors) and returns the
 engine object. Units are in the key names (ft, slug, deg R), as everywhere in scenario
 files.

@@ -5,7 +5,7 @@ Two sources, both Newtonian:
 - the exact body-alone theory (:func:`trailblazer.aero.newtonian.sphere_cone_coefficients`)
   in air and helium: slopes at alpha = 0, centre of pressure, maximum CN, trims, pitch-up;
 - the panel method (:mod:`trailblazer.aero.panel`) of the three tested configurations in
-  air: maxima, trims, where the afterbodies begin to matter, the |CA| orderings near
+  air: maxima, trims, where the afterbodies begin to matter, the ``|CA|`` orderings near
   180 deg and the antenna onset.
 
 :func:`body_alone_summary` and :func:`panel_summary` return the dicts that notebook 07 saves
@@ -32,9 +32,10 @@ from trailblazer.aero.stability import (
     slope_per_rad,
     trim_points,
 )
-from trailblazer.note import bodies
+from trailblazer.note import bodies, conditions
 
 __all__ = ["CONFIGURATIONS", "SCAN_STEP_DEG", "CA_TIE_RTOL", "EFFECT_THRESHOLD", "PanelSweep",
+           "ca_order_angles_deg",
            "body_alone_summary", "air_extras", "panel_summary"]
 
 CONFIGURATIONS = bodies.CONFIGURATIONS
@@ -43,11 +44,16 @@ CN_MAX_BRACKET_DEG = (30.0, 130.0)
 #: Scan step of the maximum, onset and trim searches, deg: each search then refines its
 #: bracket by Brent's method, so the step only has to separate neighbouring features.
 SCAN_STEP_DEG = 2.0
-#: |CA| values closer than this (relative) are tied in the orderings at 180 / 174 deg
-#: (claims C45, C46): the old centroid shadow rule moved the nozzle's |CA| at 180 deg by up
+#: ``|CA|`` values closer than this (relative) are tied in the orderings at 180 / 174 deg
+#: (claims C45, C46): the old centroid shadow rule moved the nozzle's ``|CA|`` at 180 deg by up
 #: to about 7 % between meshes (24 x 12 to 144 x 72); the converged rule ties body and nozzle
 #: to 1e-6, where the exact Newtonian values are equal, and the tolerance is kept as a margin.
 CA_TIE_RTOL = 0.05
+
+
+def ca_order_angles_deg() -> tuple[float, ...]:
+    """The angles of the note's ``|CA|`` orderings, model 1's then model 2's, deg (p. 7)."""
+    return tuple(conditions.ca_order_alpha_deg(m) for m in ("model1", "model2"))
 #: A coefficient difference below this is taken as "not measurable" when locating where the
 #: afterbodies begin to matter in the panel method (our choice, stated in the results).
 EFFECT_THRESHOLD = 0.02
@@ -61,7 +67,7 @@ class PanelSweep:
     ----------
     model : {"model1", "model2"}
     faces : dict
-        ``{configuration: FaceGeometry}`` (:func:`trailblazer.aero.panel.face_geometry`).
+        ``{configuration: FaceGeometry}`` (:func:`trailblazer.aero.faces.face_geometry`).
     cp_max : float
         Modified-Newtonian stagnation coefficient of the medium.
     """
@@ -104,7 +110,7 @@ def body_alone_summary(model: str, law: PressureLaw, table, near_zero, *, search
     ----------
     model : {"model1", "model2"}
     law : PressureLaw
-        The medium's law (:meth:`PressureLaw.note`).
+        The medium's law (:meth:`~trailblazer.aero.newtonian.PressureLaw.note`).
     table : Coefficients
         The theory on the medium's angle grid (air 0-180 deg, helium 0-56 deg).
     near_zero : Coefficients
@@ -180,7 +186,7 @@ def panel_summary(sweep: PanelSweep, law: PressureLaw, *, onset_limit_deg: float
         Coefficient difference taken as "not measurable" when locating where the
         afterbodies begin to matter (our choice).
     ca_tie_rtol : float
-        |CA| values closer than this (relative) are tied in the orderings at 180 / 174 deg.
+        ``|CA|`` values closer than this (relative) are tied in the orderings at 180 / 174 deg.
 
     Returns
     -------
@@ -213,7 +219,7 @@ def panel_summary(sweep: PanelSweep, law: PressureLaw, *, onset_limit_deg: float
             lambda a, c=c, q=q: np.abs(sweep.curve(c, q)(a) - sweep.curve("body", q)(a)),
             effect_threshold, 0.0, 180.0, scan_step_deg) for c in ("nozzle", "nozzle_antenna")]))
     pan["ca_order_tie_rtol"] = ca_tie_rtol
-    for a_end in (180.0, 174.0):
+    for a_end in ca_order_angles_deg():
         ca_end = {c: sweep.at(c, a_end)[1] for c in CONFIGURATIONS}
         pan[f"ca_at_{a_end:g}"] = ca_end
         pan[f"abs_ca_order_at_{a_end:g}"] = order_by_magnitude(ca_end, rtol=ca_tie_rtol)

@@ -182,7 +182,7 @@ def configuration_mesh(model: str, configuration_name: str = "body", n_around: i
     model : {"model1", "model2"}
     configuration_name : {"body", "nozzle", "nozzle_antenna"}
     n_around, n_along : int
-        Resolution, see :func:`revolve`.
+        Resolution, see :func:`~trailblazer.geometry.mesh.revolve`.
     scale : {"full", "0.117", "0.102"}
         Full scale in ft, or a wind-tunnel scale in inches (p. 4).
     """

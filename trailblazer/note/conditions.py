@@ -15,7 +15,7 @@ from trailblazer.note.data import DataFileError, load_values
 from trailblazer.validate import check_choice
 
 __all__ = ["MEDIA", "Medium", "medium", "condition", "physical_boundary_angle_deg",
-           "cn_slope_below_theory", "cn_slope_factor", "cn_peak_statement"]
+           "cn_slope_below_theory", "cn_slope_factor", "cn_peak_statement", "ca_order_alpha_deg"]
 
 MEDIA = ("air", "helium")
 
@@ -100,3 +100,12 @@ def cn_peak_statement(model: str) -> tuple[float, float, float]:
     s = _statements()
     return (s[f"{model}.cn_max_alpha_body_deg"], s[f"{model}.cn_max_alpha_nozzle_antenna_deg"],
             s[f"{model}.cn_max_increase_percent"])
+
+
+def ca_order_alpha_deg(model: str) -> float:
+    """Angle of attack at which the note orders the configurations by measured ``|CA|``, deg.
+
+    180 deg for model 1 and 174 deg for model 2 (p. 7, claim C44; ``data/note_statements.csv``).
+    """
+    check_choice("model", model, ("model1", "model2"))
+    return _statements()[f"{model}.ca_order_alpha_deg"]

@@ -57,7 +57,9 @@ __all__ = [
 ]
 
 DATA_DIR = Path(__file__).resolve().parents[2] / "data"
+#: The columns of a value file, in order.
 VALUE_COLUMNS = ("key", "value", "unit", "source", "ocr_tokens", "method", "confidence", "note")
+#: The allowed ``confidence`` of a value-file row.
 CONFIDENCE_LEVELS = ("read", "decoded", "assumed", "derived")
 _BOM = "\ufeff"
 

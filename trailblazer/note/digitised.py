@@ -48,6 +48,7 @@ __all__ = [
 ]
 
 DIGITISED_DIR = DATA_DIR / "digitised"
+#: The columns of a digitised curve file, in order.
 DIGITISED_COLUMNS = ("figure", "panel", "series", "medium", "alpha_deg", "abscissa", "value",
                      "scan", "method", "digitised_by", "uncertainty")
 REQUIRED_PROVENANCE = ("scan", "method", "digitised_by")

@@ -96,7 +96,8 @@ def base_shock_bluntness(model, alpha_deg=180.0, mach=None, gamma=None):
     The note explains the axial force near 180 deg by the shock shapes at the base: least
     blunt with the nozzle, bluntest for the body alone, nozzle and antenna in between. The
     estimate's measure of bluntness is the effective nose radius R_eff of the subsonic
-    region (:func:`bow_shock`), given with the standoff, over the base radius.
+    region (:func:`~trailblazer.aero.bowshock.bow_shock`), given with the standoff, over the base
+    radius.
 
     Parameters
     ----------
@@ -105,7 +106,8 @@ def base_shock_bluntness(model, alpha_deg=180.0, mach=None, gamma=None):
         Angle of attack, deg, in [0, 180] (the note compares 180 deg for model 1 and
         174 deg for model 2).
     mach, gamma : float, optional
-        Free-stream condition; default the note's air tunnel (:func:`medium`).
+        Free-stream condition; default the note's air tunnel
+        (:func:`~trailblazer.note.conditions.medium`).
 
     Returns
     -------

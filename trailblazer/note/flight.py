@@ -23,6 +23,7 @@ __all__ = ["reynolds_per_ft", "reynolds_per_ft_from_state", "flight_conditions",
 #: below it by at least this many degrees and this fraction of the width at the neck (our
 #: rule: the note's word "necking down", p. 9, implies a visible narrowing and reopening).
 NECK_REOPENING_DEG = 0.05
+#: The fraction of the width at the neck by which the envelope must open again (as above).
 NECK_REOPENING_FRACTION = 0.10
 
 

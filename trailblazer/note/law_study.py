@@ -190,14 +190,14 @@ def afterbody_effects(model: str, ca_alpha_deg: float, *, mesh=PANEL_MESH,
 
     The note's two statements on the configurations in air: the nozzle and antenna raise the
     maximum CN (by about 10 % for model 1 and 6 % for model 2,
-    :func:`trailblazer.note.conditions.cn_peak_statement`), and near 180 deg |CA| is largest
+    :func:`trailblazer.note.conditions.cn_peak_statement`), and near 180 deg ``|CA|`` is largest
     for the body alone, smallest with the nozzle and between with nozzle and antenna.
 
     Parameters
     ----------
     model : {"model1", "model2"}
     ca_alpha_deg : float
-        Angle of the |CA| ordering, deg (the note's: 180 for model 1, 174 for model 2).
+        Angle of the ``|CA|`` ordering, deg (the note's: 180 for model 1, 174 for model 2).
     mesh : (int, int)
         Panel mesh (default the figure mesh).
     peak_range_deg : (float, float)
@@ -212,7 +212,7 @@ def afterbody_effects(model: str, ca_alpha_deg: float, *, mesh=PANEL_MESH,
     dict
         law name -> ``{"cn_max_body", "alpha_cn_max_body_deg", "cn_max_nozzle_antenna",
         "alpha_cn_max_nozzle_antenna_deg", "cn_max_increase_percent",
-        "abs_ca": {configuration: |CA| at ca_alpha_deg}}``.
+        "abs_ca": {configuration: abs(CA) at ca_alpha_deg}}``.
     """
     lo, hi = peak_range_deg
     grid = np.arange(lo, hi + 0.5 * step_deg, step_deg)

@@ -5,7 +5,7 @@ from 250 000 ft with the inputs of Table I, the ARDC 1959 atmosphere (ref. 14) a
 straight-line fits of the measured CA, CN and centre of pressure for 0-30 deg (Fig. 10):
 model 1 with nozzle and antenna, model 2 with nozzle. The measured curves are lost, so the
 aerodynamic table here is built from our own Newtonian panel theory
-(:mod:`trailblazer.panel`) of the same configurations, sampled at straight-line
+(:mod:`trailblazer.aero.panel`) of the same configurations, sampled at straight-line
 breakpoints, with the normal force reduced by the slope deficit the note measured at
 alpha = 0 (about 50 % for model 1 and 60 % for model 2 below theory, p. 7). The centre of
 pressure is kept at its theoretical position, so the restoring moment is reduced by the
@@ -111,7 +111,7 @@ class TableIInputs:
     def cone_half_angle_deg(self) -> float:
         """Angle between the body axis and the angular momentum, deg.
 
-        tan(theta) = I_t |omega_t| / (I_x |p|): the half angle of the torque-free cone the
+        ``tan(theta) = I_t |omega_t| / (I_x |p|)``: the half angle of the torque-free cone the
         axis describes about the angular momentum (about 4.99 deg for both bodies).
         """
         return math.degrees(math.atan2(self.pitch_yaw_inertia_slug_ft2
@@ -504,7 +504,7 @@ def gyroscopic_balance(history, roll_inertia_slug_ft2: float) -> dict:
     dict
         Arrays over the samples: ``altitude_ft``; ``aero_moment_ftlbf``, the transverse
         aerodynamic moment sqrt(M^2 + N^2); ``spin_turning_moment_ftlbf``,
-        I_x |p| Omega with Omega = |d(v/|v|)/dt| (central differences in time).
+        ``I_x |p| Omega`` with ``Omega = |d(v/|v|)/dt|`` (central differences in time).
     """
     ix = check_range("roll_inertia_slug_ft2", roll_inertia_slug_ft2, 1e-12, np.inf,
                      unit="slug ft^2")

@@ -9,7 +9,7 @@ the same dimension (``1.625,ft`` for a key read in inches gives 19.5) through
 the range, naming file, line, column, key, value and range.
 
 Rules are tried in order, the file's own rules first; the first whose pattern
-(:func:`fnmatch.fnmatchcase`) matches the key wins. General rules read the unit from the
+(``fnmatch.fnmatchcase``) matches the key wins. General rules read the unit from the
 key's name (``_deg``, ``_in``, ``_ft_s`` ...), the convention of the package. A test checks
 that every key of every shipped value file has a rule and that the rule's unit is the one
 the file is written in.

@@ -220,7 +220,7 @@ def save_results(notebook: str, results: Mapping) -> None:
 def glue(name: str, value) -> None:
     """Glue a number (or string) for the book's prose without displaying it.
 
-    Wraps :func:`myst_nb.glue` after converting NumPy scalars to Python values, whose
+    Wraps ``myst_nb.glue`` after converting NumPy scalars to Python values, whose
     ``repr`` the book's ``{glue:text}`key:.3f``` formatting can parse. Paste a string with
     the ``s`` format, also from another page: ``{glue:text}`notebooks/NB.ipynb::key:s```.
     """

@@ -158,6 +158,7 @@ REGISTER_COLUMNS = (
     "tolerance", "tolerance_reason", "result_key", "readings", "sensitivity", "basis",
     "expected_verdict", "reason", "ocr_tokens", "method", "confidence",
 )
+#: The note's sections, in order, as the register's ``section`` column names them.
 SECTIONS = ("summary", "introduction", "symbols", "apparatus", "theory", "results",
             "dynamics", "concluding")
 
@@ -175,6 +176,7 @@ ALLOWED = {
 }
 """The verdicts a row of each basis may expect: only ``computed`` rows can be reproduced."""
 
+#: Every verdict a claim may get, computed or expected.
 VERDICTS = ("reproduced", "reading_dependent", "not_reproduced", "not_attempted",
             "consistent", "inconsistent", "not_reproducible")
 GROUPS = {
@@ -360,7 +362,7 @@ def parse_expression(text: str) -> tuple[tuple[int, str], ...]:
     Raises
     ------
     ValueError
-        When a term is not ``<stem>:<dotted.key>`` or an operator is not `` - ``/`` + ``.
+        When a term is not ``<stem>:<dotted.key>`` or an operator is not ``-`` or ``+``.
     """
     tokens = (text or "").strip().split()
     if not tokens:

@@ -128,9 +128,9 @@ def afterbody_outputs(model: str, reading: str, lip_radius_over_base_radius: flo
     dict
         ``antenna_onset_alpha_deg``: angle of attack at which the free stream first reaches
         the lip (the zero-facet-size limit of the panel onset, exact);
-        ``cm_measurable_onset_alpha_deg``: first angle where |Cm(nozzle and antenna) -
-        Cm(nozzle)| exceeds :data:`MEASURABLE_DIFFERENCE` (searched from 1 deg below the
-        onset to 60 deg);
+        ``cm_measurable_onset_alpha_deg``: first angle where
+        ``|Cm(nozzle and antenna) - Cm(nozzle)|`` exceeds :data:`MEASURABLE_DIFFERENCE`
+        (searched from 1 deg below the onset to 60 deg);
         ``cn_effect_onset_alpha_deg``, ``ca_effect_onset_alpha_deg``: first angle where the
         nozzle or nozzle and antenna change CN (CA) by more than :data:`MEASURABLE_DIFFERENCE`
         against the body alone (0-180 deg, the definition of notebook 07);
@@ -186,8 +186,9 @@ def near_base_outputs(model: str, reading: str, lip_radius_over_base_radius: flo
     -------
     dict
         ``ca_at_180`` and ``ca_at_174``: CA of ``body``, ``nozzle`` and ``nozzle_antenna``;
-        ``abs_ca_order_at_180`` / ``_174``: their order by |CA| (ties within
-        :data:`CA_TIE_RTOL`, as notebook 07); ``ca_body_minus_antenna_at_180`` / ``_174``;
+        ``abs_ca_order_at_180`` / ``_174``: their order by ``|CA|`` (ties within
+        :data:`~trailblazer.note.aerodynamics.CA_TIE_RTOL`, as notebook 07);
+        ``ca_body_minus_antenna_at_180`` / ``_174``;
         ``stable_trim_angles_deg`` of the nozzle (``nozzle``) and of the nozzle and antenna
         (``nozzle_antenna``) in :data:`NEAR_BASE_DEG`, deg.
     """

@@ -50,6 +50,7 @@ __all__ = ["BatchCase", "TrajectoryRecord", "case_from_simulation", "run_batch",
 DEFAULT_STEP_S = 0.004
 #: Below this altitude (ft) runs continue with :data:`SLOW_STEP_S` (see :func:`run_batch`).
 SLOW_BELOW_FT = 40000.0
+#: Time step (s) of runs below :data:`SLOW_BELOW_FT`.
 SLOW_STEP_S = 0.016
 _EXTREMA_CAPACITY = 6000
 #: Status of a run by its code in the compiled loop (see :class:`TrajectoryRecord`).

@@ -11,7 +11,7 @@ may differ from the C library's that Numba would call in the last bit.
 
 The right-hand-side functions take the state ``y`` of shape (13, K) (SI, see
 :mod:`trailblazer.motion.integrate`) and the tables of
-:class:`~trailblazer.note.study.batch._Atmosphere` and ``_Tables``, packed as tuples.
+``batch._Atmosphere`` and ``_Tables``, packed as tuples.
 A non-finite input gives NaN outputs (the batch then ends that run as "non-finite").
 
 The integrator's own per-step work is here too (:func:`stage_terms`, :func:`advance`,

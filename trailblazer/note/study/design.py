@@ -1,9 +1,11 @@
 """Designs over the register: one at a time, Morris screening, factorial readings, Sobol.
 
 Every design returns a list of :class:`DesignPoint`: a point of the register
-(:mod:`.register`) with a label and the stage it belongs to. The global designs come from
+(:mod:`~trailblazer.note.study.register`) with a label and the stage it belongs to. The global
+designs come from
 SALib (Morris elementary-effect trajectories, Saltelli/Sobol sequences) on the unit cube, one
-coordinate per parameter (:meth:`Parameter.from_unit`), with a fixed seed.
+coordinate per parameter (:meth:`~trailblazer.note.study.register.Parameter.from_unit`), with a
+fixed seed.
 """
 
 from __future__ import annotations

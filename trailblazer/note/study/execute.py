@@ -107,8 +107,10 @@ def run_study(n_runs: int = 1000, *, workers: int = 1, scheduler: str | None = N
         JSON-ready: ``design`` (stage, label, point per point), ``values`` and ``passes`` per
         statement, ``tornado``, ``morris``, ``importance``, ``factorial_parameters``,
         ``sobol_parameters``, ``sobol``, ``feasible``, ``summary`` (per statement, see
-        :func:`analysis.claim_summary`), ``geometry`` (the afterbody outputs of every antenna
-        geometry of the listed points, by :func:`.sensitivity.geometry_label`, then model),
+        :func:`~trailblazer.note.study.analysis.claim_summary`), ``geometry`` (the afterbody
+        outputs of every antenna
+        geometry of the listed points, by :func:`~trailblazer.note.study.register.geometry_label`,
+        then model),
         ``counts`` and ``seconds``.
     """
     n_runs = int(check_greater("n_runs", n_runs, 0))

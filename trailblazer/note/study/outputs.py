@@ -24,6 +24,7 @@ __all__ = ["EVALUATION_ALTITUDE_FT", "RUN_OUTPUTS", "run_outputs"]
 #: Altitude of the note's envelope values (p. 9: "at 80 000 feet altitude"), ft.
 EVALUATION_ALTITUDE_FT = 80000.0
 
+#: Output name -> how it is computed from a run of the batch integrator.
 RUN_OUTPUTS = {
     "envelope_max_deg_80kft": "upper total-yaw envelope at 80 000 ft, deg",
     "envelope_min_deg_80kft": "lower total-yaw envelope at 80 000 ft, deg",

@@ -1,6 +1,7 @@
 """Evaluating points of the register: runs in batches, on local cores or a Dask cluster, cached.
 
-For a list of points (:mod:`.register`) :func:`evaluate_points` builds the three runs of each
+For a list of points (:mod:`~trailblazer.note.study.register`) :func:`evaluate_points` builds the
+three runs of each
 (:data:`trailblazer.note.study.trajectories.RUNS`), drops duplicate runs (a parameter that only
 touches model 2 leaves the model 1 runs unchanged), groups the distinct runs into batches in a
 fixed order and integrates each batch with :func:`trailblazer.note.study.batch.run_batch`.
@@ -22,7 +23,8 @@ fixed order and integrates each batch with :func:`trailblazer.note.study.batch.r
   (SHA-256) being that of its runs' inputs; an interrupted study skips them when restarted.
 - **Progress**: a tqdm bar counts runs, with rate and time left.
 
-The afterbody numbers of each antenna geometry (:func:`.afterbody.afterbody_outputs`) are
+The afterbody numbers of each antenna geometry
+(:func:`~trailblazer.note.study.afterbody.afterbody_outputs`) are
 tasks of the same executor and cache.
 """
 

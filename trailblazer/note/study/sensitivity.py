@@ -9,7 +9,7 @@ tolerance to the value of every reading listed there. Two sources fill them:
   (:data:`~trailblazer.note.study.statements.STATEMENTS`), from the primary,
   one-at-a-time and factorial points of a study result (the Morris and Sobol samples are
   random mixtures and are left out of the list; they count in ``low`` and ``high``);
-- :func:`geometry_entries`: the afterbody claims near 180 deg (the |CA| orderings, the CA
+- :func:`geometry_entries`: the afterbody claims near 180 deg (the ``|CA|`` orderings, the CA
   differences, the trims with the nozzle and with the antenna, the antenna onset), which
   depend only on the antenna geometry, from every geometry (reading of the 19.8-deg
   boundary angle and lip radius) the study ran (:func:`.afterbody.near_base_outputs`,

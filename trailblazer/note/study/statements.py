@@ -2,7 +2,8 @@
 
 Each :class:`Statement` names the claim of ``data/claims.csv`` whose note value and tolerance
 judge it, and how its value is made from the study's outputs of one point: a run output
-(``run``: model, damped, output of :mod:`.outputs`), a difference of two run outputs, or an
+(``run``: model, damped, output of :mod:`~trailblazer.note.study.outputs`), a difference of two run
+outputs, or an
 afterbody output (:func:`trailblazer.note.study.afterbody.afterbody_outputs`). One statement
 has no row in the register: the antenna is never exposed (p. 9), judged as the largest total
 angle of the damped model 1 run minus the antenna onset of the point's reading, <= 0.
@@ -41,6 +42,7 @@ def _run(model, damped, output):
     return ("run", model, damped, output)
 
 
+#: The study's statements of the note, one :class:`Statement` each.
 STATEMENTS = (
     Statement("m1_damped_envelope_80kft", "C66", "model 1 damped: envelope at 80 000 ft "
               "(note 0.8 deg)", "deg", (_run("model1", True, "envelope_max_deg_80kft"),)),
