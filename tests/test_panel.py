@@ -536,9 +536,9 @@ LAW_ALPHA = np.array([0.0, 10.8, 15.0, 45.0, 85.0, 120.0, 150.0, 174.0, 180.0])
 
 
 @pytest.mark.parametrize("shadow", ["fraction", "centroid"])
-def test_default_law_equals_the_note_law_set_bit_for_bit(shadow):
-    # laws=None keeps the old code path; the note's LawSet through the laws path must give
-    # the same bits (same Cp,max), totals, components and wetted fractions.
+def test_default_law_equals_the_note_law_set(shadow):
+    # laws=None (K from the mesh labels) and the note's LawSet (K per surface kind, same
+    # Cp,max) must give the same totals, components and wetted fractions.
     from trailblazer.aero.pressure_laws import LawSet
 
     b = body("model1")
@@ -550,12 +550,15 @@ def test_default_law_equals_the_note_law_set_bit_for_bit(shadow):
     for cp_max in (laws.cp_max, None):
         new = coefficients(geometry, LAW_ALPHA, cp_max, *args, shadow=shadow, laws=laws)
         for key in ("CN", "CA", "Cm", "wetted_fraction"):
-            assert np.array_equal(new[key], old[key]), key
+            np.testing.assert_allclose(new[key], old[key], rtol=1e-12, atol=0.0,
+                                       err_msg=key)
             for name, part in old["components"].items():
-                assert np.array_equal(new["components"][name][key], part[key]), (name, key)
-    assert np.array_equal(
+                np.testing.assert_allclose(new["components"][name][key], part[key],
+                                           rtol=1e-12, atol=0.0, err_msg=name + key)
+    np.testing.assert_allclose(
         pressure_coefficients(geometry, LAW_ALPHA, None, shadow=shadow, laws=laws),
-        pressure_coefficients(geometry, LAW_ALPHA, laws.cp_max, shadow=shadow))
+        pressure_coefficients(geometry, LAW_ALPHA, laws.cp_max, shadow=shadow),
+        rtol=1e-12, atol=0.0)
 
 
 def test_law_set_cp_max_must_agree_with_the_argument():

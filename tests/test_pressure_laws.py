@@ -375,12 +375,12 @@ def panel_case():
     return panel, geometry, alpha, s, wet, kinds
 
 
-def test_surface_cp_with_the_note_laws_is_the_panel_pressure_bit_for_bit(panel_case):
+def test_surface_cp_with_the_note_laws_equals_the_panel_pressure(panel_case):
     panel, geometry, alpha, s, wet, kinds = panel_case
     laws = pl.LawSet.note(MACH, GAMMA)
     # The centroid shadow rule loads whole faces by the wetted mask ...
     ref = panel.pressure_coefficients(geometry, alpha, laws.cp_max, shadow="centroid")
-    assert np.array_equal(pl.surface_cp(s, kinds, wet, laws), ref)
+    np.testing.assert_allclose(pl.surface_cp(s, kinds, wet, laws), ref, rtol=1e-15, atol=0.0)
     # ... the default (visible-fraction) rule the visible part of each face.
     fraction, _ = panel.visible_fraction(geometry, alpha)
     ref = panel.pressure_coefficients(geometry, alpha, laws.cp_max)

@@ -40,9 +40,11 @@ call would be a silent mistake). Under the fraction rule the lit part's load act
 centroid of the visible part and the wake load at the centroid of the hidden part, so a
 nonzero wake law moves the load point of a partly hidden face accordingly; with a zero wake
 law (the note's) the load point is the visible centroid, as without ``laws``.
-:meth:`~trailblazer.aero.pressure_laws.LawSet.note` (Cp,max of the same M, gamma) gives the default
-results bit for bit
-(tests/test_panel.py); every preset agrees with the exact body-alone theory of
+A LawSet of Newtonian laws only (an impact or modified windward law, zero leeward and wake
+laws on every kind; :meth:`~trailblazer.aero.pressure_laws.LawSet.note` is one) takes the
+path of ``laws=None``, with ``K`` per kind from the LawSet, so ``LawSet.note`` with Cp,max of
+the same M, gamma gives the default results (tests/test_panel.py); every preset agrees with
+the exact body-alone theory of
 :mod:`trailblazer.aero.body_laws` within 0.5 % on the figure mesh (tests/test_pressure_laws.py).
 
 Axes and signs (shared with :mod:`trailblazer.aero.newtonian`)
@@ -185,17 +187,43 @@ def _law_loads(geometry, s, fraction, centroid, laws, kinds=None):
     return cp, load_point
 
 
+def _newtonian_peaks(geometry, cp_max, laws, kinds=None):
+    """``K`` of ``Cp = K sin^2(delta)`` per face (m,), or None when ``laws`` is not Newtonian.
+
+    Without ``laws`` the mesh labels give K: 2 on ``"impact"`` faces, ``cp_max`` on
+    ``"modified"`` ones (the note's law, p. 5). A LawSet whose every kind on the mesh has an
+    impact or modified windward law, zero leeward and zero wake law (the note's,
+    :meth:`~trailblazer.aero.pressure_laws.LawSet.note`, is one) gives K per face from its
+    :meth:`~trailblazer.aero.pressure_laws.LawSet.coefficient`: the same numbers, so both
+    go through one Newtonian path. Other LawSets return None (their general path).
+    """
+    if laws is None:
+        return np.where(geometry.law == "impact", 2.0, cp_max)
+    if kinds is None:
+        kinds = panel_kinds(geometry.law, geometry.component, geometry.normal)
+    present = sorted(set(kinds.tolist()))
+    if not all(laws.is_newtonian(kind) and laws.law(kind).wake == "zero" for kind in present):
+        return None
+    peak = np.empty(len(kinds))
+    for kind in present:
+        peak[kinds == kind] = laws.coefficient(kind)
+    return peak
+
+
+def _face_loads(geometry, s, fraction, centroid, cp_max, laws, kinds=None):
+    """Face Cp (k, m) and load centroids (k, m, 3) or None: the Newtonian path where the
+    laws allow it (:func:`_newtonian_peaks`), else the LawSet's general path."""
+    peak = _newtonian_peaks(geometry, cp_max, laws, kinds)
+    if peak is not None:
+        return _newtonian_cp(s, peak, fraction), centroid
+    return _law_loads(geometry, s, fraction, centroid, laws, kinds)
+
+
 def _loads(geometry, alpha, cp_max, shadowing, shadow, rays=None, laws=None):
     """Face-averaged Cp (k, m), loaded fraction (k, m) and load centroids (k, m, 3) or None."""
-    if laws is not None:
-        s, fraction, centroid = _shadow(geometry, alpha, shadowing, shadow, rays)
-        cp, centroid = _law_loads(geometry, s, fraction, centroid, laws)
-        return cp, fraction, centroid
-    v_hat = flow_direction(alpha)
-    s = sin_delta(geometry, v_hat)
-    peak = np.where(geometry.law == "impact", 2.0, cp_max)
-    fraction, centroid = _shadow_of(geometry, v_hat, s, shadowing, shadow, rays)
-    return _newtonian_cp(s, peak, fraction), fraction, centroid
+    s, fraction, centroid = _shadow(geometry, alpha, shadowing, shadow, rays)
+    cp, centroid = _face_loads(geometry, s, fraction, centroid, cp_max, laws)
+    return cp, fraction, centroid
 
 
 @numba.njit(cache=True, nogil=True)
@@ -405,7 +433,7 @@ def coefficients_by_law(mesh, alpha_deg, laws, moment_center_x, ref_area, ref_le
     kinds = panel_kinds(geometry.law, geometry.component, geometry.normal)
     out = {}
     for name, law in named.items():
-        cp, load_point = _law_loads(geometry, s, fraction, centroid, law, kinds)
+        cp, load_point = _face_loads(geometry, s, fraction, centroid, None, law, kinds)
         out[name] = _result(geometry, alpha, scalar, cp, fraction, load_point, *reference)
     return out
 

@@ -501,6 +501,11 @@ def _book_key(book_dir: Path, build_dir: Path) -> str:
                 continue
             digest.update(f"{folder}/{path.relative_to(root)}\0{stamps.hash_file(path)}\0"
                           .encode())
+    # the API reference pages render the package's docstrings
+    package = Path(__file__).resolve().parents[1]
+    for path in sorted(p for p in package.rglob("*.py") if "__pycache__" not in p.parts):
+        digest.update(f"package/{path.relative_to(package)}\0{stamps.hash_file(path)}\0"
+                      .encode())
     return digest.hexdigest()
 
 
