@@ -50,6 +50,20 @@ BROWSER_MODULES = {"test_browser", "test_pdf"}
 SLOW_MODULES = {"test_motion_reentry", "test_motion_kernels", "test_motion_nesc",
                 "test_motion_nesc_spheres", "test_study_batch"}
 
+#: Single tests of other modules that take tens of seconds (the slowest of the fast lane on
+#: two cores, by ``pytest --durations``): a Dask cluster, worker pools, whole simulated runs,
+#: brute-force and adaptive quadratures.
+SLOW_TESTS = {
+    "test_study_runner.py::test_dask_local_cluster_gives_identical_numbers",
+    "test_study_runner.py::test_two_workers_give_identical_numbers",
+    "test_pressure_laws.py::test_frustum_ring_quadrature_against_scipy_quad",
+    "test_motion_reliability.py::test_O7_interrupt_leaves_previous_output",
+    "test_motion_reliability.py::test_S41_ardc_run_to_the_ground_ends_there_with_rc0",
+    "test_newtonian.py::test_body_alone_matches_brute_force_quadrature",
+    "test_study_sensitivity.py::test_geometry_table_has_every_geometry_once_per_claim",
+    "test_data_properties.py::test_one_corrupted_cell_is_named_or_read_as_written",
+}
+
 
 def pytest_collection_modifyitems(config, items):
     """Mark each test ``build``, ``browser`` or ``slow`` by its module and fixtures."""
@@ -60,5 +74,6 @@ def pytest_collection_modifyitems(config, items):
         if module in BUILD_MODULES or module in BROWSER_MODULES or (
                 "fast_build" in getattr(item, "fixturenames", ())):
             item.add_marker(pytest.mark.build)
-        if module in SLOW_MODULES:
+        test = f"{item.path.name}::{getattr(item, 'originalname', item.name)}"
+        if module in SLOW_MODULES or test in SLOW_TESTS:
             item.add_marker(pytest.mark.slow)
