@@ -42,6 +42,9 @@ parts:
           - file: notebooks/11_reconstruction
       - file: notebooks/99_scorecard
       - file: notebooks/09_explorer
+  - caption: Beyond the note
+    chapters:
+      - file: own_body
   - caption: API reference
     chapters:
       - file: api/index
@@ -51,6 +54,7 @@ parts:
           - file: api/geometry
           - file: api/atmosphere
           - file: api/aero
+          - file: api/aerotable
           - file: api/motion
           - file: api/note
           - file: api/claims

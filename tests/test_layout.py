@@ -162,6 +162,7 @@ STILL_TYPED = {
     ("trailblazer/note/study/afterbody.py", 174.0),
     ("trailblazer/note/study/statements.py", 2.75),
     ("trailblazer/note/study/statements.py", 17.4),
+    ("trailblazer/note/study/outputs.py", 17.4),
     ("notebooks/02_models_fig01_02.ipynb", 0.102), ("notebooks/02_models_fig01_02.ipynb", 0.117),
     ("notebooks/02_models_fig01_02.ipynb", 0.662),
     ("notebooks/03_configurations_fig03.ipynb", 0.66),

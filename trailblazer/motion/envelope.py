@@ -9,16 +9,25 @@ An oscillation of amplitude A and angular frequency w riding on a slow change of
 reverses the sampled angle only while ``A w > |s|``. Once it has decayed below that, the angle
 is monotonic between samples, the envelope has no more points and its maximum and minimum
 coincide with the angle itself: :func:`non_oscillating_tail` returns that stretch.
+
+:func:`dense_envelope` finds the same turning points without output samples: on the
+integrator's continuous solution (:func:`~trailblazer.motion.integrate.simulate` with
+``dense=True``), each is the root of the rate of the total angle, located in time between
+two integrator steps, so it does not depend on the output step.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from trailblazer.units import FT
 from trailblazer.validate import check_range
 
-__all__ = ["yaw_envelope", "envelope_at", "crossing", "side_differences", "summary",
-           "non_oscillating_tail"]
+__all__ = ["yaw_envelope", "dense_envelope", "envelope_at", "crossing", "side_differences",
+           "summary", "non_oscillating_tail"]
+
+#: Half-width of the central difference of the total angle on the dense solution, s.
+RATE_STEP_S = 1e-6
 
 
 def _refine(t, y, i):
@@ -62,6 +71,76 @@ def yaw_envelope(altitude_ft, total_alpha_deg):
     for name, idx in (("max", peaks), ("min", troughs)):
         pts = np.array([_refine(h, a, i) for i in idx]).reshape(-1, 2)
         out[f"{name}_altitude_ft"], out[f"{name}_deg"] = pts[:, 0], pts[:, 1]
+    return out
+
+
+def _angle_and_altitude(sim, data, dense, time_s):
+    """Total angle of attack (deg) and altitude (ft) of the dense solution at ``time_s``."""
+    from trailblazer.motion import kernels
+
+    t = np.atleast_1d(np.asarray(time_s, dtype=float))
+    states = np.ascontiguousarray(dense(t).T.reshape(t.size, 13))
+    work = np.zeros((t.size, kernels.WORK_SIZE))
+    bad = kernels.table(t, states, data, work)
+    if bad >= 0:
+        raise ValueError(f"the state at t = {t[bad]:.6g} s is outside the models of "
+                         f"{sim.name!r} (kernel status)")
+    u, v, w = (work[:, kernels.W.UVW + k] for k in range(3))
+    return np.degrees(np.arctan2(np.hypot(v, w), u)), work[:, kernels.W.H] / FT
+
+
+def dense_envelope(result) -> dict:
+    """Turning points of the total angle of attack on the integrator's continuous solution.
+
+    Each local maximum (minimum) is the root, between two integrator steps, of the rate of
+    the total angle (a central difference of +-:data:`RATE_STEP_S` on the dense solution),
+    found by Brent's method to 1e-12 s; its angle and altitude are the solution's there.
+
+    Parameters
+    ----------
+    result : trailblazer.motion.integrate.SimulationResult
+        From ``simulate(sim, dense=True)``.
+
+    Returns
+    -------
+    dict
+        As :func:`yaw_envelope`, plus ``max_time_s`` and ``min_time_s``.
+
+    Raises
+    ------
+    ValueError
+        If ``result`` holds no dense solution, or its model is external to the kernel.
+    """
+    from scipy.optimize import brentq
+
+    from trailblazer.motion import kernels
+
+    dense, sim = result.dense, result.simulation
+    if dense is None:
+        raise ValueError("result has no dense solution: run simulate(sim, dense=True)")
+    data = kernels.pack(sim)
+    if kernels.is_external(data):
+        raise ValueError("dense_envelope needs models the kernel evaluates itself")
+    t0, t1 = float(dense.t_min), float(dense.t_max)
+    grid = np.asarray(dense.ts, dtype=float)
+    grid = grid[(grid > t0 + RATE_STEP_S) & (grid < t1 - RATE_STEP_S)]
+
+    def rates(t):
+        t = np.atleast_1d(t)
+        a = _angle_and_altitude(sim, data, dense, np.concatenate([t - RATE_STEP_S,
+                                                                  t + RATE_STEP_S]))[0]
+        return (a[t.size:] - a[:t.size]) / (2.0 * RATE_STEP_S)
+
+    rate = rates(grid)
+    out = {}
+    for name, turning in (("max", (rate[:-1] > 0) & (rate[1:] <= 0)),
+                          ("min", (rate[:-1] < 0) & (rate[1:] >= 0))):
+        times = [brentq(lambda t: float(rates(t)[0]), grid[k], grid[k + 1], xtol=1e-12)
+                 for k in np.flatnonzero(turning)]
+        angle, altitude = _angle_and_altitude(sim, data, dense, np.array(times)) if times \
+            else (np.zeros(0), np.zeros(0))
+        out[f"{name}_altitude_ft"], out[f"{name}_deg"] = altitude, angle
+        out[f"{name}_time_s"] = np.array(times, dtype=float)
     return out
 
 
@@ -130,8 +209,12 @@ def side_differences(envelope_a, envelope_b, altitudes_ft) -> tuple[float, float
     return (max(abs(a[1] - b[1]) for a, b in at), max(abs(a[0] - b[0]) for a, b in at))
 
 
-def summary(history, at_altitude_ft: float = 80000.0) -> dict:
+def summary(history, at_altitude_ft: float = 80000.0, envelope: dict | None = None) -> dict:
     """Key numbers of one reentry run (the note's statements of p. 9).
+
+    ``envelope`` (e.g. :func:`dense_envelope`) replaces the envelope of the samples
+    (:func:`yaw_envelope`); the largest total angle is then the larger of the samples' and
+    the envelope's.
 
     Returns
     -------
@@ -145,14 +228,14 @@ def summary(history, at_altitude_ft: float = 80000.0) -> dict:
     h = history["altitudeMsl_ft"].to_numpy()
     alpha = history["totalAngleOfAttack_deg"].to_numpy()
     q = history["dynamicPressure_lbf_ft2"].to_numpy()
-    env = yaw_envelope(h, alpha)
+    env = yaw_envelope(h, alpha) if envelope is None else envelope
     top, bottom = envelope_at(env, at_altitude_ft)
     i_q = int(np.argmax(q))
     i_neck = int(np.argmin(env["max_deg"]))
     return {
         "envelope_max_deg_at": top,
         "envelope_min_deg_at": bottom,
-        "max_total_alpha_deg": float(alpha.max()),
+        "max_total_alpha_deg": float(max(alpha.max(), np.max(env["max_deg"], initial=-np.inf))),
         "max_q_lbf_ft2": float(q[i_q]),
         "max_q_altitude_ft": float(h[i_q]),
         "neck_altitude_ft": float(env["max_altitude_ft"][i_neck]),

@@ -4,7 +4,7 @@ For a list of points (:mod:`~trailblazer.note.study.register`) :func:`evaluate_p
 three runs of each
 (:data:`trailblazer.note.study.trajectories.RUNS`), drops duplicate runs (a parameter that only
 touches model 2 leaves the model 1 runs unchanged), groups the distinct runs into batches in a
-fixed order and integrates each batch with :func:`trailblazer.note.study.batch.run_batch`.
+fixed order and integrates each batch with :func:`trailblazer.motion.batch.run_batch`.
 
 - **Parallel**: batches run with joblib on ``workers`` local processes, or, when a Dask
   scheduler address is given (argument or the environment variable
@@ -66,7 +66,7 @@ class StudySettings:
         Fixed RK4 step, s (checked against the adaptive engine in the tests and benchmark).
     slow_below_ft, slow_step_s : float
         Below this altitude the runs continue with the longer step (see
-        :func:`trailblazer.note.study.batch.run_batch`).
+        :func:`trailblazer.motion.batch.run_batch`).
     floor_ft : float
         Altitude at which runs end, ft (0: the ground, the bottom of Fig. 11's axis).
     batch_size : int or None

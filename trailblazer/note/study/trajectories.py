@@ -127,7 +127,7 @@ def simulation(point: dict, model: str, damped: bool, *, floor_ft: float = 0.0) 
 
 
 def batch_case(point: dict, model: str, damped: bool) -> BatchCase:
-    """The :class:`~trailblazer.note.study.batch.BatchCase` of one run of ``point``."""
+    """The :class:`~trailblazer.motion.batch.BatchCase` of one run of ``point``."""
     return case_from_simulation(simulation(point, model, damped))
 
 
