@@ -51,3 +51,18 @@ parts:
       - file: notebooks/09_explorer
       - file: own_body
       - file: citation
+  - caption: API reference
+    chapters:
+      - file: api/index
+        sections:
+          - file: api/core
+          - file: api/flow
+          - file: api/geometry
+          - file: api/atmosphere
+          - file: api/aero
+          - file: api/aerotable
+          - file: api/motion
+          - file: api/note
+          - file: api/claims
+          - file: api/study
+          - file: api/publish

@@ -141,9 +141,9 @@ def read_toml(path, error=ValueError, what="TOML file") -> dict:
 
     Raises
     ------
-    error
-        For a file that is missing, a directory, unreadable, starts with a byte-order mark,
-        is not UTF-8 text or not valid TOML.
+    ValueError
+        The subclass ``error``, for a file that is missing, a directory, unreadable, starts
+        with a byte-order mark, is not UTF-8 text or not valid TOML.
     """
     path = Path(path)
     try:

@@ -25,10 +25,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from trailblazer.aero.faces import _geometry, _sin_delta
+from trailblazer.aero.faces import as_face_geometry, sin_delta
 from trailblazer.aero.panel import _law_loads
 from trailblazer.aero.pressure_laws import LawSet, panel_kinds
-from trailblazer.aero.shadow import _fractions
+from trailblazer.aero.shadow import loaded_fractions
 from trailblazer.validate import check_finite, check_greater, check_range
 
 __all__ = ["flow_direction", "coefficients"]
@@ -83,7 +83,7 @@ def coefficients(mesh, alpha_deg, beta_deg, laws, moment_center, ref_area, ref_l
     """
     if not isinstance(laws, LawSet):
         raise ValueError(f"laws must be a pressure_laws.LawSet, got {type(laws).__name__}")
-    geometry = _geometry(mesh)
+    geometry = as_face_geometry(mesh)
     centre = np.asarray(check_finite("moment_center", moment_center), dtype=float)
     if centre.shape != (3,):
         raise ValueError(f"moment_center must hold 3 numbers, got shape {centre.shape}")
@@ -102,8 +102,8 @@ def coefficients(mesh, alpha_deg, beta_deg, laws, moment_center, ref_area, ref_l
     chunk = max(1, _CHUNK_FACES // len(geometry.area))
     for lo in range(0, len(v_hat), chunk):
         part = slice(lo, lo + chunk)
-        s = _sin_delta(geometry, v_hat[part])
-        fraction, centroid = _fractions(geometry, v_hat[part], s > 0.0, shadowing)
+        s = sin_delta(geometry, v_hat[part])
+        fraction, centroid = loaded_fractions(geometry, v_hat[part], s > 0.0, shadowing)
         cp, centroid = _law_loads(geometry, s, fraction, centroid, laws, kinds)
         total[part] = cp @ force
         arm = centroid - centre

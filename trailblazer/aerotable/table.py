@@ -7,13 +7,13 @@ method on the revolved mesh (:func:`trailblazer.aero.panel.coefficients` with th
 file's :class:`~trailblazer.aero.pressure_laws.LawSet`), with the panel's estimated
 discretisation error: the panel's facet error falls as the square of the facet size
 (:mod:`trailblazer.aero.shadow`), so the error of the fine mesh is estimated as
-|fine - coarse| / (2^2 - 1) from the mesh of half the counts (Richardson,
+``|fine - coarse| / (2^2 - 1)`` from the mesh of half the counts (Richardson,
 :func:`trailblazer.aero.convergence.richardson_extrapolate`).
 
 Mesh: the six panel coefficients at every (alpha, beta) (:mod:`trailblazer.aero.attitude`).
 
 The centre of pressure is the point on the axis where the normal force gives the pitching
-moment, x_cp = x_m - Cm l / CN (empty where |CN| < 1e-9, at 0 and 180 deg).
+moment, x_cp = x_m - Cm l / CN (empty where ``|CN| < 1e-9``, at 0 and 180 deg).
 """
 
 from __future__ import annotations

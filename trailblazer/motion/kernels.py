@@ -22,9 +22,9 @@ A model the kernel does not know (a user's atmosphere, wind or aerodynamic class
 called one after the other, and Python fills ``ext`` between them (density and speed of
 sound, wind, loads; see :data:`EXT_SIZE`). :func:`rhs` is those three stages at once.
 
-Every stage returns a status: 0, or :data:`NON_FINITE` (a NaN or infinite state),
-:data:`OUTSIDE_ATMOSPHERE` (an altitude the atmosphere refuses), :data:`ABOVE_TABLE` (a
-total angle above the aerodynamic table) or :data:`NEGATIVE_DENSITY` (an external
+Every stage returns a status: 0, or ``NON_FINITE`` (a NaN or infinite state),
+``OUTSIDE_ATMOSPHERE`` (an altitude the atmosphere refuses), ``ABOVE_TABLE`` (a
+total angle above the aerodynamic table) or ``NEGATIVE_DENSITY`` (an external
 atmosphere's density); the caller turns it into the engine's error. No fast-math: the
 arithmetic is plain IEEE double, written as one would write it in NumPy.
 """

@@ -1,7 +1,8 @@
 """Differences between two builds: every number beyond a tolerance, every changed verdict.
 
-A build keeps its key numbers in ``<build>/results/*.json`` (:func:`~trailblazer.publish.
-export.save_results`), the data behind its figures in ``<build>/figures/*.csv`` and the
+A build keeps its key numbers in ``<build>/results/*.json``
+(:func:`~trailblazer.publish.export.save_results`), the data behind its figures in
+``<build>/figures/*.csv`` and the
 claims' verdicts in ``<build>/results/scorecard.json``. :func:`compare_builds` reads the
 same files of two builds and lists
 
@@ -41,7 +42,7 @@ class Difference:
     before, after : object
         The two values (None where one side lacks it).
     relative : float or None
-        |after - before| / max(|before|, |after|) for two numbers, else None.
+        ``|after - before| / max(|before|, |after|)`` for two numbers, else None.
     """
 
     where: str
@@ -97,7 +98,7 @@ def _number(value):
 
 
 def _relative(a: float, b: float) -> float:
-    """|a - b| / max(|a|, |b|); 0 for equal values (also two equal infinities or NaNs)."""
+    """``|a - b| / max(|a|, |b|)``; 0 for equal values (also two equal infinities or NaNs)."""
     if a == b or (math.isnan(a) and math.isnan(b)):
         return 0.0
     if not (math.isfinite(a) and math.isfinite(b)):
@@ -177,7 +178,7 @@ def compare_builds(build_a, build_b, rtol: float = 1e-9, atol: float = 0.0) -> C
         Build directories (each with ``results/`` and ``figures/``).
     rtol : float
         Relative tolerance, in [0, 1]: two numbers a, b differ when
-        |a - b| > atol + rtol max(|a|, |b|).
+        ``|a - b| > atol + rtol max(|a|, |b|)``.
     atol : float
         Absolute tolerance, >= 0 (in each number's own unit; default 0).
 

@@ -555,7 +555,7 @@ def _kind_counts(pairs) -> dict:
 
 def headline_from_groups(groups: dict, kinds: dict) -> str:
     """The headline from verdict counts per group (``{"checked": {"reproduced": N, ...}}``)
-    and reproduced / checkable counts per kind of the checked claims (:func:`_kind_counts`).
+    and reproduced / checkable counts per kind of the checked claims (``_kind_counts``).
     """
     checked = groups["checked"]
     consistency = groups["consistency"]

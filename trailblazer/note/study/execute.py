@@ -32,7 +32,8 @@ from trailblazer.validate import check_greater
 __all__ = ["run_study", "oat_importance", "envelope_records", "point_of_label",
            "MAX_FACTORIAL_POINTS", "SOBOL_PARAMETERS"]
 
-#: Points of the largest two-level design (2^(8-2), :data:`design.GENERATORS`).
+#: Points of the largest two-level design
+#: (2^(8-2), :data:`~trailblazer.note.study.design.GENERATORS`).
 MAX_FACTORIAL_POINTS = 64
 SOBOL_PARAMETERS = 4
 #: Largest Sobol base sample, 2^9: over two-reading parameters most points repeat.
@@ -130,8 +131,10 @@ def run_study(n_runs: int = 1000, *, workers: int = 1, scheduler: str | None = N
         JSON-ready: ``design`` (stage, label, point per point), ``values`` and ``passes`` per
         statement, ``tornado``, ``morris``, ``importance``, ``factorial_parameters``,
         ``sobol_parameters``, ``sobol``, ``feasible``, ``summary`` (per statement, see
-        :func:`analysis.claim_summary`), ``geometry`` (the afterbody outputs of every antenna
-        geometry of the listed points, by :func:`.sensitivity.geometry_label`, then model),
+        :func:`~trailblazer.note.study.analysis.claim_summary`), ``geometry`` (the afterbody
+        outputs of every antenna
+        geometry of the listed points, by :func:`~trailblazer.note.study.register.geometry_label`,
+        then model),
         ``counts`` and ``seconds``.
     """
     n_runs = int(check_greater("n_runs", n_runs, 0))
