@@ -71,15 +71,19 @@ def test_cylinder_behind_disc_matches_hand_integral(alpha):
                                                               abs=2e-6)
 
 
-def test_base_first_axial_force_from_projected_areas():
+@pytest.mark.parametrize("reading", ["primary", "cone"])
+def test_base_first_axial_force_from_projected_areas(reading):
     # At 180 deg every flat face sees the flow face-on unless a face aft of it is in the way:
     # the base inside the nozzle exit radius is behind the exit disc, the base between the
     # skirt root and the lip radius behind the skirt. The skirt's inner wall, inclined at the
     # flare angle, takes 2 sin^2(flare) on its projected annulus; the nozzle wall and the
     # skirt's outer wall face away. In units of the base area:
+    from trailblazer.note.study import afterbody
+
     m = "model1"
     b = body(m)
-    config = configuration(m, "nozzle_antenna")
+    config = (configuration(m, "nozzle_antenna") if reading == "primary"
+              else afterbody.configuration(m, "cone", 0.8))
     segs = config.segments()
     nozzle_exit = next(s.start[1] for s in segs if s.component == "nozzle" and s.law == "modified")
     lip_out, lip_in = next((s.start[1], s.end[1]) for s in segs
@@ -96,7 +100,8 @@ def test_base_first_axial_force_from_projected_areas():
     r = coefficients(config, 180.0, AIR.nose, xm, b.base_area, b.base_diameter, n_phi=64,
                      tol=1e-7)
     assert r["CA"] == pytest.approx(expected, abs=1e-6)
-    assert expected == pytest.approx(-1.2127, abs=5e-4)  # the audit's hand value
+    if reading == "cone":   # the 0.524 D skirt of the first fidelity audit: its hand value
+        assert expected == pytest.approx(-1.2127, abs=5e-4)
     # With the nozzle alone the exit disc and the base around it make up the whole base disc
     # seen face-on: exactly the body alone's -Cp,max.
     r = coefficients(configuration(m, "nozzle"), 180.0, AIR.nose, xm, b.base_area,

@@ -426,11 +426,11 @@ def test_afterbody_matches_exact_shadow_on_the_figure_mesh(model, config):
     assert abs(old["CA"][0] - exact["CA"][-1]) > 5e-3 * abs(exact["CA"][-1])
 
 
-def test_near_neutral_moments_keep_their_sign_pattern():
-    # Model 1 with nozzle and antenna, 169-180 deg: the exact Cm stays within 1e-3 of zero,
-    # positive near 170-172 deg and negative near 174-178 deg (trims near 168.8 deg unstable,
-    # 173.6 deg stable; none stable at 180). The figure mesh must reproduce these signs,
-    # i.e. be accurate to a few 1e-4 there, far better than the 0.005 target.
+def test_near_base_moments_of_the_figure_mesh_keep_the_exact_signs():
+    # Model 1 with the register's primary antenna, 166-179 deg: the exact Cm is small and
+    # negative throughout (no stable trim near 180 deg, the basis of claim C81); the figure
+    # mesh must give the same signs, i.e. be accurate to a few 1e-4 there, far better than
+    # the 0.005 target.
     from trailblazer.aero.exact_shadow import coefficients as exact_coefficients
     from trailblazer.geometry.mesh import PANEL_MESH
 
@@ -443,7 +443,7 @@ def test_near_neutral_moments_keep_their_sign_pattern():
                                n_phi=64, tol=1e-6)
     r = coefficients(configuration_mesh("model1", "nozzle_antenna", *PANEL_MESH), alpha, *args)
     np.testing.assert_array_equal(np.sign(r["Cm"]), np.sign(exact["Cm"]))
-    np.testing.assert_array_equal(np.sign(exact["Cm"]), [-1, 1, 1, -1, -1, -1, -1])
+    np.testing.assert_array_equal(np.sign(exact["Cm"]), -np.ones(alpha.size))
     np.testing.assert_allclose(r["Cm"], exact["Cm"], atol=3e-4)
 
 
@@ -453,16 +453,19 @@ def test_near_neutral_moments_keep_their_sign_pattern():
 def test_antenna_onset_approaches_free_stream_shadow_boundary(model):
     # Newtonian shadowing follows straight free-stream lines: the flare lip first sees the
     # flow past the base shoulder at alpha = atan((R - r_lip) / (x_lip - L)), the geometry
-    # module's boundary angle measured from the axis (19.8 deg - 9 deg with the assumed
-    # afterbody). Centroids lie inside the lip, so the centroid rule's onset is above it and
+    # module's boundary angle measured from the axis (19.8 deg with the register's primary
+    # antenna). Centroids lie inside the lip, so the centroid rule's onset is above it and
     # closes in on it as the mesh is refined.
     bound = configuration(model, "nozzle_antenna").physical_boundary_angle_deg("axis")
     onsets = [onset_alpha_deg(configuration_mesh(model, "nozzle_antenna", n, n // 2),
                               "antenna", tol_deg=1e-3, shadow="centroid") for n in (48, 96, 192)]
     assert bound < onsets[2] < onsets[1] < onsets[0]
     # The centroid lag is half a facet, so the error halves with each refinement (first
-    # order): the Richardson extrapolation 2 o(192) - o(96) must land on the boundary.
-    assert 2 * onsets[2] - onsets[1] == pytest.approx(bound, abs=0.1)
+    # order): the Richardson extrapolation 2 o(192) - o(96) must land on the boundary. The
+    # 0.278 D skirt has about half the facets along it of the 0.524 D skirt of the cone
+    # reading, so these meshes sit less deep in the first-order range: within 0.2 deg
+    # (measured 0.07 and 0.12 deg), a tenth of the last refinement's change (1.6-2.1 deg).
+    assert 2 * onsets[2] - onsets[1] == pytest.approx(bound, abs=0.2)
     # The fraction rule loads a face once a vertex is reached; with n_around divisible by 4
     # the lip and shoulder rings have vertices at -z on the true circles, so its onset is
     # the boundary itself on a coarse mesh already.

@@ -4,7 +4,7 @@ most eight short columns, readings in words, and one closed block per claim.
 Checked on a hand-made scorecard (the keys a real one has), so the numbers are known: the
 table must keep every verdict and id of the card, never exceed the cell limit, name the
 shorter list of readings, show a "kind" column only when the register gives kinds, and mark
-a circular basis as calibrated.
+a circular basis as circular.
 """
 
 from __future__ import annotations
@@ -48,22 +48,22 @@ def test_long_text_is_cut_at_a_word_within_the_limit():
         page.shorten("abc", 2)
 
 
-def test_readings_are_named_in_words():
-    assert page.reading_words("boundary_reading=cone, lip_radius=0.5") == \
-        "boundary reading cone, lip radius 0.5"
+def test_readings_are_named_in_the_registers_words():
+    assert page.reading_words("boundary_reading=cone, lip_radius=r0p9") == (
+        "19.8 deg from the cone surface (lip reached at 10.8 deg) and antenna lip at 0.90 of "
+        "the base radius")
+    assert page.reading_words("cn_reading=ratio").endswith("(calibrated)")
     assert page.reading_words("19.8 deg from the cone surface (used)") == \
         "19.8 deg from the cone surface (used)"
 
 
-def test_sensitivity_names_the_shorter_list():
-    many = [f"reading_{i}=x" for i in range(50)]
-    r = row("C01", sensitivity={"status": "not robust", "holds_under": many,
-                                "fails_under": ["boundary_reading=cone"]})
-    assert page.sensitivity_summary(r) == "fails under 1 of 51: boundary reading cone"
-    r = row("C02", sensitivity={"status": "not robust", "holds_under": ["a=b"],
-                                "fails_under": many})
-    assert page.sensitivity_summary(r).startswith("holds under 1 of 51: a b")
-    assert page.sensitivity_summary(row("C03")) == "same verdict under all 3 readings"
+def test_sensitivity_is_the_scorecards_own_text_within_the_limit():
+    r = row("C01", sensitivity={"status": "not robust", "text": "reproduced except under: x",
+                                "holds_under": ["primary"], "fails_under": ["x"]})
+    assert page.sensitivity_summary(r) == "reproduced except under: x"
+    long = row("C02", sensitivity={"status": "not robust", "text": "word " * 60})
+    assert len(page.sensitivity_summary(long)) <= page.CELL_LIMIT
+    assert page.sensitivity_summary(row("C03")) == "robust (3 readings)"
     assert page.sensitivity_summary(row("C04", result_key="")) == ""
 
 
@@ -78,8 +78,8 @@ def test_summary_has_at_most_eight_short_columns_and_every_claim():
         for cell in frame[column]:
             text = re.sub(r"<[^>]+>", "", cell)
             assert len(text) <= page.CELL_LIMIT + 20, (column, text)
-    assert "kind" in frame.columns                      # the circular row is calibrated
-    assert frame.loc[2, "kind"] == "calibrated"
+    assert "kind" in frame.columns                      # the circular row says so
+    assert frame.loc[2, "kind"] == "circular"
     assert "not reproduced" in frame.loc[1, "verdict"]
 
 

@@ -10,9 +10,10 @@ until the reader opens it or follows the claim's link from the table.
 
 The readings are named in words: a study label such as
 ``boundary_reading=cone, lip_radius=0.5`` is shown as "boundary reading cone, lip radius 0.5".
-When the register gives a claim a ``kind`` (a column the register may add), the table shows
-it; a claim whose basis is ``circular`` (our number is the note's by construction) is marked
-"calibrated".
+The table shows each claim's ``kind`` (numeric, bound, sign or existence, absence) and marks
+a claim whose basis is ``circular`` (our number is the note's by construction) as such; a
+reading the register marks calibrated is named "calibrated" in the sensitivity text
+(:func:`trailblazer.note.study.register.label_words`).
 """
 
 from __future__ import annotations
@@ -32,8 +33,8 @@ __all__ = ["CELL_LIMIT", "shorten", "reading_words", "sensitivity_summary", "reg
 #: Most characters of text (markup aside) in a cell of the summary table.
 CELL_LIMIT = 120
 
-#: Bases whose value is the note's own by construction: shown as "calibrated".
-CALIBRATED_BASES = ("circular",)
+#: Bases whose value is the note's own by construction: shown beside the kind.
+CIRCULAR_BASES = ("circular",)
 
 
 def shorten(text: str, limit: int = CELL_LIMIT) -> str:
@@ -48,46 +49,21 @@ def shorten(text: str, limit: int = CELL_LIMIT) -> str:
 
 
 def reading_words(label: str) -> str:
-    """A reading's label in words: ``a_b=c_d, e=1`` becomes ``a b c d, e 1``."""
-    parts = []
-    for part in str(label).split(", "):
-        name, sep, value = part.partition("=")
-        words = name.replace("_", " ").strip()
-        if sep:
-            words += " " + value.replace("_", " ").strip()
-        parts.append(words)
-    return ", ".join(parts)
+    """A reading's label in the register's words (:func:`.label_words`): a study label such
+    as ``boundary_reading=cone`` becomes the register's words for it, "(calibrated)" where the
+    register marks it; a claim's own reading, already in words, is kept."""
+    from trailblazer.note.study.register import label_words
 
-
-def _names(labels, limit: int) -> str:
-    text = "; ".join(reading_words(label) for label in labels)
-    return shorten(text, limit)
+    return label_words(str(label))
 
 
 def sensitivity_summary(row: dict, limit: int = CELL_LIMIT) -> str:
-    """Whether the verdict holds over the known readings, in at most ``limit`` characters.
-
-    Names the shorter of the two lists (the readings under which the claim holds, or those
-    under which it fails), so one exception among fifty readings reads as one name.
-    """
-    sensitivity = row.get("sensitivity") or {}
+    """The scorecard's own sensitivity text (:mod:`.evaluate`: the readings where the
+    primary's outcome flips, in words), in at most ``limit`` characters."""
     if not row.get("result_key"):
         return ""
-    status = sensitivity.get("status", "not studied")
-    holds = list(sensitivity.get("holds_under", []))
-    fails = list(sensitivity.get("fails_under", []))
-    total = len(holds) + len(fails)
-    if status == "not studied" or total == 0:
-        return "not studied"
-    if status == "robust":
-        return f"same verdict under all {total} reading{'s' if total > 1 else ''}"
-    if len(fails) <= len(holds):
-        head = f"fails under {len(fails)} of {total}: "
-        names = fails
-    else:
-        head = f"holds under {len(holds)} of {total}: "
-        names = holds
-    return head + _names(names, limit - len(head))
+    sensitivity = row.get("sensitivity") or {}
+    return shorten(sensitivity.get("text") or "not studied", limit)
 
 
 def register_kinds() -> dict[str, str]:
@@ -100,11 +76,11 @@ def register_kinds() -> dict[str, str]:
 
 def kind_text(row: dict, kind: str = "") -> str:
     """The claim's kind (the row's ``kind``, else ``kind`` from the register), and
-    "calibrated" where the basis makes our number the note's own."""
+    "circular" where the basis makes our number the note's own."""
     kind = row.get("kind") or kind
     parts = [str(kind).replace("_", " ")] if kind else []
-    if row.get("basis") in CALIBRATED_BASES and "calibrated" not in parts:
-        parts.append("calibrated")
+    if row.get("basis") in CIRCULAR_BASES:
+        parts.append("circular")
     return ", ".join(parts)
 
 
