@@ -277,7 +277,7 @@ def _base_cp(laws: LawSet) -> float:
     return (ratio - 1.0) / (0.5 * laws.gamma * laws.mach**2)
 
 
-#: Round-off allowed beyond |sin(delta)| = 1 (a dot product of unit vectors), then clipped.
+#: Round-off allowed beyond an absolute sine of 1 (a dot product of unit vectors), then clipped.
 SIN_TOLERANCE = 1e-9
 
 
