@@ -94,10 +94,12 @@ PDF = BUILD / "trailblazer.pdf"
 def pdf(argv: list[str]) -> int:
     """Build the book (unless built), then print it as one PDF with Chromium.
 
-    The executed notebooks of the last build are used as they are; ``--fast`` (or
-    ``--rebuild``) builds them again first. The HTML is jupyter-book's ``singlehtml``
-    build of the same sources, printed by Debian's Chromium through Playwright with the
-    print style of ``book/_print/trailblazer-print.css`` (see ``tests/support/pdf.py``).
+    The executed notebooks of the last build are used as they are, if that build finished
+    (its build-info file, ``trailblazer.publish.buildinfo``, says so; otherwise nothing is
+    printed and the reason is named); ``--fast`` (or ``--rebuild``) builds them again first.
+    The HTML is jupyter-book's ``singlehtml`` build of the same sources, printed by Debian's
+    Chromium through Playwright with the print style of
+    ``book/_print/trailblazer-print.css`` (see ``tests/support/pdf.py``).
     """
     rebuild = "--rebuild" in argv
     build_args = [a for a in argv if a != "--rebuild"]
@@ -105,6 +107,13 @@ def pdf(argv: list[str]) -> int:
         status = _run([str(PYTHON), "-m", "trailblazer", "build", *build_args])
         if status != 0:
             return status
+    # never print a build that did not finish (killed, failed, interrupted): its book may
+    # mix old and new pages; the build-info file says how the last build ended
+    if subprocess.run([str(PYTHON), "-m", "trailblazer.publish.buildinfo", str(BUILD)],
+                      cwd=ROOT).returncode != 0:
+        print(f"pdf: not printed: the build in {BUILD} did not finish (above); rebuild with "
+              f"`python3 tasks.py pdf --rebuild`", flush=True)
+        return 1
     ensure_chromium()
     if not CHROMIUM.exists():
         print("pdf needs Chromium (/usr/bin/chromium): install Debian's chromium package",

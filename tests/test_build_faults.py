@@ -144,26 +144,133 @@ def test_unchanged_inputs_are_not_executed_again_and_outputs_stay_identical(mini
     assert "01_cpmax.ipynb ok" in edited.stderr and "04_table1.ipynb up to date" in edited.stderr
 
 
-def test_input_key_follows_package_data_notebook_and_parameters(tmp_path):
-    package, data, notebook = tmp_path / "pkg", tmp_path / "data", tmp_path / "nb.ipynb"
-    package.mkdir()
-    data.mkdir()
-    (package / "m.py").write_text("x = 1\n")
-    (data / "d.csv").write_text("a,b\n")
+def test_input_key_follows_notebook_parameters_and_requirements(tmp_path):
+    notebook = tmp_path / "nb.ipynb"
+    (tmp_path / "requirements.txt").write_text("numpy==2.0.0\n")
     notebook.write_text("{}")
 
     def key(parameters=None):
-        hasher = stamps.InputHasher(package, data, tmp_path)
+        hasher = stamps.InputHasher(tmp_path)
         return stamps.input_key(hasher, notebook, parameters or {"fast": True})
 
     first = key()
     assert key() == first
     assert key({"fast": False}) != first
-    for path, text in ((package / "m.py", "x = 2\n"), (data / "d.csv", "a,c\n"),
-                       (notebook, '{"a": 1}'), (data / "new.csv", "")):
+    for path, text in ((notebook, '{"a": 1}'), (tmp_path / "requirements.txt", "x==1\n")):
         old = key()
         path.write_text(text)
         assert key() != old, f"changing {path.name} did not change the input key"
+
+
+# --- notebook grain: what a run imported and opened decides whether it reruns -------------
+
+def _notebook_modules(path: Path, package_dir: Path) -> dict[str, str]:
+    """The package modules a notebook imports, with their files in ``package_dir``: what the
+    worker's record holds after a run (``sys.modules``), from the import statements."""
+    import ast
+
+    from trailblazer.publish import provenance
+
+    names = set()
+    for cell in nbformat.read(path, as_version=4).cells:
+        if cell.cell_type != "code":
+            continue
+        try:
+            tree = ast.parse(cell.source)
+        except SyntaxError:
+            continue
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("trailblazer"):
+                names |= {node.module, *(f"{node.module}.{a.name}" for a in node.names)}
+            elif isinstance(node, ast.Import):
+                names |= {a.name for a in node.names if a.name.startswith("trailblazer")}
+    closure = provenance.module_closure(names, package_dir)
+    return {name: str(provenance.module_file(name, package_dir)) for name in closure}
+
+
+@pytest.fixture
+def recorded(tmp_path):
+    """A copy of the package and data/, and a build where every committed notebook has an
+    executed copy and an inputs record of the modules it imports and the data it opens."""
+    from trailblazer.publish import provenance
+
+    root = tmp_path / "repo"
+    shutil.copytree(ROOT / "trailblazer", root / "trailblazer",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(ROOT / "data", root / "data")
+    build = tmp_path / "build"
+    (build / "notebooks").mkdir(parents=True)
+    hasher = stamps.InputHasher(root)
+    keys = {}
+    for nb in sorted((ROOT / "notebooks").glob("*.ipynb")):
+        modules = _notebook_modules(nb, root / "trailblazer")
+        opened = [str(p) for p in provenance.data_references(modules, root / "data",
+                                                             root / "trailblazer")]
+        listed = []
+        if "trailblazer.note.data" in modules:   # value_files(): lists data/, opens each CSV
+            listed.append(str(root / "data"))
+            opened += [str(p) for p in sorted((root / "data").glob("*.csv"))]
+        record = {"modules": modules, "opened": opened, "listed": listed}
+        executed = build / "notebooks" / nb.name
+        shutil.copy(nb, executed)
+        keys[nb.name] = stamps.input_key(hasher, nb, {"fast": True})
+        stamps.write_stamp(executed, keys[nb.name], {"fast": True}, build, [],
+                           stamps.dependencies(record, root, build))
+    return {"root": root, "build": build, "keys": keys}
+
+
+def _stale(recorded) -> set[str]:
+    return {name for name, key in recorded["keys"].items()
+            if not stamps.is_fresh(recorded["build"] / "notebooks" / name, key,
+                                   recorded["build"], recorded["root"])}
+
+
+def test_comment_in_the_wind_model_makes_stale_only_the_notebooks_that_import_it(recorded):
+    assert _stale(recorded) == set()
+    importers = {name for name in recorded["keys"]
+                 if "trailblazer/motion/wind.py" in stamps.read_stamp(
+                     recorded["build"] / "notebooks" / name)["depends"]["files"]}
+    assert importers and importers != set(recorded["keys"])
+    wind = recorded["root"] / "trailblazer" / "motion" / "wind.py"
+    wind.write_text(wind.read_text() + "\n# a comment added by the test\n")
+    assert _stale(recorded) == importers
+    reasons = stamps.stale_reasons(recorded["build"] / "notebooks" / sorted(importers)[0],
+                                   recorded["keys"][sorted(importers)[0]], recorded["build"],
+                                   recorded["root"])
+    assert reasons == ["trailblazer/motion/wind.py changed"]
+
+
+def test_new_unrelated_data_file_makes_no_notebook_stale(recorded):
+    data = recorded["root"] / "data"
+    (data / "zz_unrelated_notes.txt").write_text("nothing any notebook reads\n")
+    (data / "zz_new_folder").mkdir()
+    (data / "zz_new_folder" / "points.csv").write_text("x,y\n")
+    assert _stale(recorded) == set()
+    # a new value file is another matter: value_files() lists data/*.csv
+    (data / "zz_new_values.csv").write_text("key,value\n")
+    assert _stale(recorded) and _stale(recorded) == {
+        name for name in recorded["keys"] if stamps.read_stamp(
+            recorded["build"] / "notebooks" / name)["depends"]["listings"]}
+
+
+def test_changed_data_value_makes_stale_the_notebooks_that_read_the_file(recorded):
+    csv = recorded["root"] / "data" / "afterbodies.csv"
+    readers = {name for name in recorded["keys"]
+               if "data/afterbodies.csv" in stamps.read_stamp(
+                   recorded["build"] / "notebooks" / name)["depends"]["files"]}
+    assert readers and readers != set(recorded["keys"])
+    csv.write_text(csv.read_text().replace("0.02,", "0.01,", 1))
+    assert _stale(recorded) == readers
+
+
+def test_notebook_without_a_record_of_its_dependencies_is_stale(recorded):
+    name = "01_cpmax.ipynb"
+    executed = recorded["build"] / "notebooks" / name
+    stamps.write_stamp(executed, recorded["keys"][name], {"fast": True}, recorded["build"],
+                       [], None)
+    assert _stale(recorded) == {name}
+    assert stamps.stale_reasons(executed, recorded["keys"][name], recorded["build"],
+                                recorded["root"]) == ["no record of what it imported and read"]
 
 
 # --- C12 and the newcomer's "change a parameter, regenerate one figure" ---------------------

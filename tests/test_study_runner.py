@@ -1,6 +1,8 @@
 """A tiny study: identical on 1 and 2 joblib workers and on a Dask LocalCluster; resumable."""
 
+import json
 import math
+from pathlib import Path
 
 import pytest
 
@@ -88,3 +90,158 @@ def test_runs_of_a_point_change_with_its_reading(one_worker):
     assert a["max_total_alpha_deg"] == pytest.approx(15.0, abs=0.01)
     assert b["max_total_alpha_deg"] == pytest.approx(15.0, abs=0.01)
     assert a["final_altitude_ft"] == b["final_altitude_ft"] == pytest.approx(200000.0)
+
+
+# --- the cache: keyed by inputs, sources and data; atomic; unreadable entries recomputed ----
+
+def _clear_caches():
+    """Forget every functools cache of the package (the data loaders' and the tables')."""
+    import sys
+
+    for name, module in list(sys.modules.items()):
+        if name.startswith("trailblazer."):
+            for value in list(vars(module).values()):
+                if callable(getattr(value, "cache_clear", None)):
+                    value.cache_clear()
+
+
+@pytest.fixture(scope="module")
+def filled_cache(tmp_path_factory):
+    """A cache filled by the three points, and what that evaluation returned."""
+    folder = tmp_path_factory.mktemp("study-cache")
+    first = evaluate_points(_points(), StudySettings(**SETTINGS, cache_dir=folder), workers=1,
+                            progress=False)
+    return folder, first
+
+
+def _copy_cache(filled_cache, tmp_path):
+    import shutil
+
+    folder = tmp_path / "cache"
+    shutil.copytree(filled_cache[0], folder)
+    return folder
+
+
+def test_cache_has_one_entry_per_run_and_geometry_and_no_version_string(filled_cache):
+    folder, first = filled_cache
+    assert first["n_computed"] == 7 and first["n_afterbody_computed"] == 1
+    assert len(list(folder.glob("motion-*.json"))) == 7
+    assert len(list(folder.glob("afterbody-*.json"))) == 1
+    assert not list(folder.glob("*.tmp")) and not list(folder.glob(".*.tmp"))
+    import trailblazer.note.study.runner as runner
+
+    assert not hasattr(runner, "_VERSION")
+
+
+def test_changed_output_function_recomputes_every_run_and_no_geometry(filled_cache, tmp_path,
+                                                                      monkeypatch):
+    """One line of ``run_outputs`` changed (max_q doubled, the review's Y20): the source
+    hash of ``note/study/outputs.py`` changes the key of every motion entry, and the new
+    values are those of the changed function."""
+    from trailblazer.note.study import motion_task
+    from trailblazer.publish import provenance
+
+    folder = _copy_cache(filled_cache, tmp_path)
+    outputs_py = (provenance.PACKAGE_DIR / "note" / "study" / "outputs.py").resolve()
+    text = outputs_py.read_bytes()
+    edited = text.replace(b'"max_q_lbf_ft2": float(q[i_q]) if',
+                          b'"max_q_lbf_ft2": 2.0 * float(q[i_q]) if')
+    assert edited != text, "the line the test edits is not in outputs.py any more"
+    real_digest = provenance.file_digest
+    monkeypatch.setattr(provenance, "file_digest", lambda path: (
+        __import__("hashlib").sha256(edited).hexdigest() if Path(path).resolve() == outputs_py
+        else real_digest(path)))
+    real_outputs = motion_task.run_outputs
+    monkeypatch.setattr(motion_task, "run_outputs", lambda rec, thresholds: dict(
+        real_outputs(rec, thresholds),
+        max_q_lbf_ft2=2.0 * real_outputs(rec, thresholds)["max_q_lbf_ft2"]))
+    again = evaluate_points(_points(), StudySettings(**SETTINGS, cache_dir=folder), workers=1,
+                            progress=False)
+    assert again["n_computed"] == 7 and again["n_afterbody_computed"] == 0
+    old = filled_cache[1]["outputs"]
+    for key, values in again["outputs"].items():
+        assert values["max_q_lbf_ft2"] == pytest.approx(2.0 * old[key]["max_q_lbf_ft2"],
+                                                        rel=1e-12)
+    assert len(list(folder.glob("motion-*.json"))) == 14      # the old entries stay
+
+
+def test_changed_afterbody_value_recomputes_the_geometry_and_only_changed_runs(
+        filled_cache, tmp_path, monkeypatch):
+    """Antenna wall thickness 0.02 -> 0.01 in ``data/afterbodies.csv`` (the review's Y21):
+    the afterbody entry is recomputed, and exactly the runs whose inputs it changes (only
+    model 1 flies with the antenna, and its 0-30 deg table does not see the lip's wall, so
+    none); every run comes from the cache."""
+    import shutil
+
+    from trailblazer.note import data
+
+    folder = _copy_cache(filled_cache, tmp_path)
+    copy = tmp_path / "data"
+    shutil.copytree(data.DATA_DIR, copy)
+    csv = copy / "afterbodies.csv"
+    lines = csv.read_text().splitlines(keepends=True)
+    hits = [i for i, line in enumerate(lines)
+            if line.startswith("antenna.wall_thickness_over_base_diameter,")]
+    assert len(hits) == 1
+    cells = lines[hits[0]].split(",")
+    assert float(cells[1]) == pytest.approx(0.02)
+    cells[1] = "0.01"
+    lines[hits[0]] = ",".join(cells)
+    csv.write_text("".join(lines))
+    monkeypatch.setattr(data, "DATA_DIR", copy)
+    _clear_caches()
+    try:
+        again = evaluate_points(_points(), StudySettings(**SETTINGS, cache_dir=folder),
+                                workers=1, progress=False)
+    finally:
+        monkeypatch.undo()
+        _clear_caches()
+    first = filled_cache[1]
+    changed = {k for keys in again["run_keys"] for k in keys.values()} - set(first["outputs"])
+    model1 = {keys[run] for keys in again["run_keys"] for run in keys if run[0] == "model1"}
+    model2 = {keys[run] for keys in again["run_keys"] for run in keys if run[0] == "model2"}
+    assert changed <= model1 and not (model2 - set(first["outputs"]))
+    assert again["n_computed"] == len(changed)
+    assert again["n_afterbody_computed"] == 1
+    assert again["afterbody"][0] != first["afterbody"][0]
+
+
+def test_truncated_cache_entry_is_recomputed_with_a_warning_naming_it(filled_cache, tmp_path):
+    from trailblazer.note.study.runner import CacheWarning
+
+    folder = _copy_cache(filled_cache, tmp_path)
+    entry = sorted(folder.glob("motion-*.json"))[0]
+    entry.write_bytes(entry.read_bytes()[: len(entry.read_bytes()) // 2])
+    (folder / "leftover.tmp").write_text("{")
+    with pytest.warns(CacheWarning, match=entry.name):
+        again = evaluate_points(_points(), StudySettings(**SETTINGS, cache_dir=folder),
+                                workers=1, progress=False)
+    assert again["n_computed"] == 1 and again["n_afterbody_computed"] == 0
+    assert _same(_numbers(again), _numbers(filled_cache[1]))
+    json.loads(entry.read_text())                 # rewritten whole
+
+
+def test_tasks_open_only_data_files_their_cache_key_hashes():
+    """What a task opens while it runs (audit hook, caches cleared first) is among the data
+    files its key hashes (the static scan of its modules)."""
+    from dataclasses import replace
+
+    from trailblazer.note import data
+    from trailblazer.note.study import runner, trajectories
+    from trailblazer.publish.provenance import FileRecorder
+
+    case = trajectories.batch_case(primary_point(), "model2", True)
+    name = case.atmosphere.name
+    motion = ("motion", [name], [("k", replace(case, atmosphere=None))],
+              (SETTINGS["step_s"], 100000.0, 0.01), 200000.0, runner.onset_thresholds_deg())
+    geometry = ("afterbody", "cone", 0.8, (12, 6))
+    for task, module in ((motion, "motion"), (geometry, "afterbody")):
+        _clear_caches()
+        with FileRecorder([data.DATA_DIR]) as recorder:
+            _, read = runner._run_task(task)
+        keyed = set(runner.task_provenance(runner.TASK_MODULES[module])["data"])
+        assert read, f"the {module} task read no data file: the recorder saw nothing"
+        assert {p.name for p in recorder.files} == set(read)
+        assert set(read) <= keyed, f"{module} task read {set(read) - keyed} unkeyed"
+    assert "afterbodies.csv" not in runner.task_provenance(runner.TASK_MODULES["motion"])[
+        "data"]

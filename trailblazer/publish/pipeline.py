@@ -8,9 +8,12 @@ assembled in ``build/book_src`` from ``book/`` plus the executed notebooks, buil
 jupyter-book with execution off and warnings as errors, and copied to ``build/html``.
 
 Incremental: a notebook is executed only when its inputs changed since its last good run
-(:mod:`trailblazer.publish.stamps`); ``--only`` executes the named notebooks regardless and
-builds the book from the executed copies of the others when every one exists. ``--force``
-executes everything.
+(:mod:`trailblazer.publish.stamps`: its source, parameters, the earlier stages' results it
+reads, and the package modules and data files it was recorded to import and open);
+``--only`` executes the named notebooks regardless, then every notebook of a later stage
+(the scorecard) whose inputs those runs changed, and builds the book from the executed
+copies of the others when every one exists (:func:`plan_stage`). ``--force`` executes
+everything.
 
 Nothing stale can pass for fresh: before a notebook runs, what its previous run wrote is
 removed; a failed or interrupted run leaves none of its outputs behind (the executed copy
@@ -18,6 +21,11 @@ of a failed run is kept in ``build/failed/`` to read the error), and as soon as 
 notebook runs the previous book is removed, so ``build/html`` exists only when it was built
 from the current executed notebooks. SIGINT, SIGTERM and SIGHUP end every worker and
 kernel the build started and raise :class:`BuildInterrupted`.
+
+One build at a time per build directory (:mod:`trailblazer.publish.lock`: a second one is
+refused, naming the first one's PID and command). The build writes its build-info file
+(:mod:`trailblazer.publish.buildinfo`) when it starts and when it ends; ``claims`` and
+``tasks.py pdf`` refuse a build that did not finish.
 
 Every kernel runs with :data:`KERNEL_ENV`: BLAS on one thread, so that the results do not
 depend on the number of cores of the machine that builds them.
@@ -29,6 +37,7 @@ import hashlib
 import json
 import math
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -40,14 +49,17 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import trailblazer
-from trailblazer.publish import stamps
+from trailblazer.publish import buildinfo, stamps
 from trailblazer.publish.export import git_commit, repo_root
+from trailblazer.publish.lock import DirectoryLocked, directory_lock
 from trailblazer.publish.parameters import ParameterError, parse_value, resolve_parameters
 
 __all__ = ["BuildError", "BuildInterrupted", "KERNEL_ENV", "NotebookRun", "execute_notebooks",
            "select_notebooks", "build_book", "build"]
 
 PACKAGE_DIR = Path(trailblazer.__file__).resolve().parent
+#: The repository: recorded modules and data files are kept relative to it.
+ROOT = PACKAGE_DIR.parent
 #: Environment every notebook kernel gets: BLAS (OpenBLAS, MKL or an OpenMP build) on one
 #: thread. The panel method's sums are BLAS matrix-vector products whose last bits depend on
 #: the thread count, and OpenBLAS starts one thread per core: without this a machine with
@@ -217,6 +229,7 @@ class _Runner:
         work = self.build_dir / "work"
         return {"spec": work / f"{name}.spec.json", "result": work / f"{name}.result.json",
                 "output": work / name, "outputs_log": work / f"{name}.outputs",
+                "record": work / f"{name}.record.json",
                 "log": self.build_dir / "logs" / f"{Path(name).stem}.log"}
 
     def start(self, job: _Job, cwd: Path) -> None:
@@ -232,7 +245,10 @@ class _Runner:
         spec = {"notebook": str(job.notebook), "output": str(paths["output"]), "cwd": str(cwd),
                 "parameters": job.parameters, "timeout_s": self.timeout_s,
                 "env": dict(self.env, TRAILBLAZER_OUTPUT_LOG=str(paths["outputs_log"])),
-                "result": str(paths["result"]), "parent_pid": os.getpid()}
+                "result": str(paths["result"]), "parent_pid": os.getpid(),
+                "record": str(paths["record"]),
+                "record_roots": sorted({str(p) for base in (ROOT / "data", self.build_dir)
+                                        for p in (base, base.resolve())})}
         paths["spec"].write_text(json.dumps(spec))
         env = dict(os.environ, PYTHONPATH=self.pythonpath, **KERNEL_ENV)
         with paths["log"].open("w") as log:
@@ -282,14 +298,20 @@ class _Runner:
         executed = self.build_dir / "notebooks" / name
         if error is None:
             paths["output"].replace(executed)
-            stamps.write_stamp(executed, job.key, job.parameters, self.build_dir, outputs)
+            try:
+                record = json.loads(paths["record"].read_text())
+            except (OSError, ValueError):
+                record = None            # no record: the notebook is stale next time
+            depends = stamps.dependencies(record, ROOT, self.build_dir, outputs)
+            stamps.write_stamp(executed, job.key, job.parameters, self.build_dir, outputs,
+                               depends)
         else:
             self._remove_outputs(outputs)
             if paths["output"].is_file():
                 failed = self.build_dir / "failed" / name
                 paths["output"].replace(failed)
                 error += f" (executed copy: {failed}; log: {paths['log']})"
-        for key in ("spec", "result", "outputs_log"):
+        for key in ("spec", "result", "outputs_log", "record"):
             _remove(paths[key])
         return error, seconds
 
@@ -299,7 +321,7 @@ class _Runner:
         _end_process_trees([job.process for job in self.running])
         for job in self.running:
             self._remove_outputs(self._outputs_written(job))
-            for key in ("output", "spec", "result", "outputs_log"):
+            for key in ("output", "spec", "result", "outputs_log", "record"):
                 _remove(job.work[key])
             names.append(job.notebook.name)
         self.running = []
@@ -380,6 +402,47 @@ def select_notebooks(notebooks: list[Path], names: list[str]) -> list[Path]:
     return [nb for nb in notebooks if any(chosen(nb.stem, n) for n in names)]
 
 
+@dataclass(frozen=True)
+class StagePlan:
+    """What one stage of the build does: ``run`` (notebook, input key) pairs, the ``fresh``
+    notebooks kept, and ``added``: later-stage notebooks outside ``--only`` that run because
+    results they read changed."""
+
+    run: list
+    fresh: list
+    added: list
+
+
+def plan_stage(stage_all: list[Path], selected: list[Path], build_dir: Path, hasher,
+               per_notebook: dict, upstream: dict, *, only: bool, force: bool,
+               later: bool, root: Path = ROOT) -> StagePlan:
+    """Which notebooks of a stage run (longest first) and which are up to date.
+
+    Without ``only``, a selected notebook runs when it is not fresh
+    (:func:`trailblazer.publish.stamps.is_fresh`) or ``force``. With ``only``, the selected
+    notebooks always run, and in a later stage (``later``: the scorecard, which reads the
+    others' results) every other notebook whose executed copy is not fresh any more runs
+    too, so that no page of the book shows results older than those it reads.
+    """
+    run, fresh, added = [], [], []
+    for nb in longest_first(stage_all):
+        chosen = nb in selected
+        if not chosen and not (only and later):
+            continue
+        key = stamps.input_key(hasher, nb, per_notebook[nb.name], upstream)
+        executed = build_dir / "notebooks" / nb.name
+        if chosen and (force or only):
+            run.append((nb, key))
+        elif stamps.is_fresh(executed, key, build_dir, root):
+            if chosen:
+                fresh.append(nb)
+        else:
+            run.append((nb, key))
+            if not chosen:
+                added.append(nb)
+    return StagePlan(run, fresh, added)
+
+
 def execute_notebooks(notebook_dir: Path, build_dir: Path, *, fast: bool,
                       only: list[str] | None = None, jobs: int = 2,
                       timeout_s: int = 1800, parameters: list[tuple[str, str]] | None = None,
@@ -427,9 +490,13 @@ def execute_notebooks(notebook_dir: Path, build_dir: Path, *, fast: bool,
                          + (f" matching {only}" if only else ""))
     try:
         per_notebook = resolve_parameters(selected, parameters or [], fast=fast)
+        if only:   # later stages may have to run too (plan_stage), with their defaults
+            later = [nb for nb in notebooks if nb not in selected
+                     and any(nb in st for st in _stages(notebooks)[1:])]
+            per_notebook.update(resolve_parameters(later, [], fast=fast))
     except ParameterError as exc:
         raise BuildError(str(exc)) from None
-    hasher = stamps.InputHasher(PACKAGE_DIR, PACKAGE_DIR.parent / "data", PACKAGE_DIR.parent)
+    hasher = stamps.InputHasher(ROOT)
     runner = _Runner(build_dir, jobs, timeout_s)
     runs: list[NotebookRun] = []
     errors: list[str] = []
@@ -442,19 +509,20 @@ def execute_notebooks(notebook_dir: Path, build_dir: Path, *, fast: bool,
     try:
         with _signals_raise():
             for stage_index, stage_all in enumerate(_stages(notebooks)):
-                stage = longest_first([nb for nb in stage_all if nb in selected])
                 upstream = _upstream(build_dir, earlier) if earlier else {}
                 earlier += stage_all
-                queue = []
-                for nb in stage:
-                    key = stamps.input_key(hasher, nb, per_notebook[nb.name], upstream)
-                    executed = build_dir / "notebooks" / nb.name
-                    if not (force or only) and stamps.is_fresh(executed, key, build_dir):
-                        done += 1
-                        _log(f"[{done}/{total}] {nb.name} up to date")
-                        runs.append(NotebookRun(nb.stem, executed, 0.0, executed=False))
-                    else:
-                        queue.append(_Job(nb, per_notebook[nb.name], key))
+                plan = plan_stage(stage_all, selected, build_dir, hasher, per_notebook,
+                                  upstream, only=bool(only), force=force,
+                                  later=stage_index > 0)
+                for nb in plan.fresh:
+                    done += 1
+                    _log(f"[{done}/{total}] {nb.name} up to date")
+                    runs.append(NotebookRun(nb.stem, build_dir / "notebooks" / nb.name, 0.0,
+                                            executed=False))
+                for nb in plan.added:
+                    total += 1
+                    _log(f"{nb.name} reads the results that changed: it runs as well")
+                queue = [_Job(nb, per_notebook[nb.name], key) for nb, key in plan.run]
                 if queue:
                     if not started_any and on_first_run is not None:
                         on_first_run()
@@ -624,9 +692,47 @@ def build(*, fast: bool = False, only: list[str] | None = None, book: bool = Tru
         raise BuildError(f"jobs must be >= 1, got {jobs}")
     fast, parameters = _fast_from_parameters(fast, list(parameters or []))
     build_dir.mkdir(parents=True, exist_ok=True)
-    with _signals_raise():
-        return _build(notebook_dir, build_dir, book_dir, fast=fast, only=only, book=book,
-                      jobs=jobs, parameters=parameters, force=force)
+    try:
+        with directory_lock(build_dir, "build"), _signals_raise():
+            info = buildinfo.write_start(build_dir, commit=git_commit(),
+                                         command=_command_line(), fast=fast, only=only,
+                                         book=book)
+            status, failed = "failed", []
+            try:
+                index = _build(notebook_dir, build_dir, book_dir, fast=fast, only=only,
+                               book=book, jobs=jobs, parameters=parameters, force=force)
+                status = "ok"
+                return index
+            except BuildInterrupted:
+                status = "interrupted"
+                raise
+            except BuildError as exc:
+                failed = re.findall(r"notebook (\S+\.ipynb)", str(exc))
+                raise
+            finally:
+                buildinfo.write_end(build_dir, info, status, failed=failed,
+                                    notebooks=_input_keys(notebook_dir, build_dir))
+    except DirectoryLocked as exc:
+        raise BuildError(str(exc)) from None
+
+
+def _command_line() -> str:
+    try:
+        import psutil
+
+        return " ".join(psutil.Process().cmdline())
+    except Exception:  # no /proc: the interpreter's own arguments
+        return " ".join([sys.executable, *sys.argv])
+
+
+def _input_keys(notebook_dir: Path, build_dir: Path) -> dict[str, str]:
+    """``{notebook: input key}`` of every executed copy the build directory holds."""
+    out = {}
+    for nb in sorted(notebook_dir.glob("*.ipynb")):
+        record = stamps.read_stamp(build_dir / "notebooks" / nb.name)
+        if record is not None:
+            out[nb.name] = record.get("inputs")
+    return out
 
 
 def _fast_from_parameters(fast: bool, pairs: list[tuple[str, str]]):
@@ -686,7 +792,7 @@ def _stale_others(notebook_dir, build_dir, fast, only) -> list[str]:
         per_notebook = resolve_parameters(others, [], fast=fast)
     except ParameterError:
         return [nb.name for nb in others]
-    hasher = stamps.InputHasher(PACKAGE_DIR, PACKAGE_DIR.parent / "data", PACKAGE_DIR.parent)
+    hasher = stamps.InputHasher(ROOT)
     stale = []
     earlier: list[Path] = []
     for stage in _stages(notebooks):
@@ -696,6 +802,6 @@ def _stale_others(notebook_dir, build_dir, fast, only) -> list[str]:
             if nb not in others:
                 continue
             key = stamps.input_key(hasher, nb, per_notebook[nb.name], upstream)
-            if not stamps.is_fresh(build_dir / "notebooks" / nb.name, key, build_dir):
+            if not stamps.is_fresh(build_dir / "notebooks" / nb.name, key, build_dir, ROOT):
                 stale.append(nb.name)
     return stale

@@ -3,22 +3,11 @@
 ``python -m trailblazer claims`` scores the results a build wrote. Before it does, it asks
 :func:`build_problems` whether those results can be trusted:
 
-1. A build-info file, ``<build>/.build-info.json``, when the pipeline wrote one::
-
-       {
-         "format": 1,
-         "commit": "<git commit of the sources built, or 'unknown'>",
-         "dirty": false,                       # optional: uncommitted changes were built
-         "started": "2026-12-15T12:00:00Z",    # ISO 8601, UTC
-         "finished": "2026-12-15T12:01:30Z",   # ISO 8601, UTC; null while running
-         "success": true,                      # false while running and after a failure
-         "fast": false,                        # optional
-         "failed": ["03_configurations_fig03.ipynb"]   # optional: what failed
-       }
-
-   The pipeline writes it with ``success: false`` and ``finished: null`` when a build
-   starts and rewrites it at the very end. The build is refused when ``success`` is not
-   ``true`` (failed or interrupted), when ``finished`` is missing, or when the register was
+1. The build-info file, ``<build>/.build-info.json``, which the pipeline writes when a
+   build starts (``status: "running"``, ``finished: null``) and rewrites when it ends
+   (format: :mod:`trailblazer.publish.buildinfo`). The build is refused when it did not
+   finish (:func:`trailblazer.publish.buildinfo.unfinished`: status running, failed or
+   interrupted, ``success`` not ``true``, no ``finished`` time), or when the register was
    modified after ``finished``.
 2. Without that file, the modification times: the build is refused when ``results/`` holds
    no results, or when any results file is older than the register (the register was
@@ -35,12 +24,9 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 from trailblazer.note.claims.register import OWN_RESULTS
+from trailblazer.publish.buildinfo import BUILD_INFO, BUILD_INFO_FORMAT, unfinished
 
 __all__ = ["BUILD_INFO", "BUILD_INFO_FORMAT", "build_problems"]
-
-BUILD_INFO = ".build-info.json"
-"""Name of the build-info file in the build directory."""
-BUILD_INFO_FORMAT = 1
 
 
 def _utc(timestamp: float) -> str:
@@ -60,21 +46,11 @@ def _parse_time(text) -> float | None:
 
 
 def _info_problems(path: Path, register_mtime: float, register_name: str) -> list[str]:
-    try:
-        info = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError) as exc:
-        return [f"build info {path} is unreadable ({exc})"]
-    if not isinstance(info, dict):
-        return [f"build info {path} is not a JSON object"]
+    problems = unfinished(path.parent)
+    if problems:
+        return [p.replace("rebuild first", "rebuild before scoring") for p in problems]
+    info = json.loads(path.read_text(encoding="utf-8"))
     problems = []
-    if info.get("success") is not True:
-        failed = info.get("failed")
-        what = f" ({', '.join(map(str, failed))} failed)" if isinstance(failed, list) and \
-            failed else ""
-        problems.append(f"the build did not succeed{what}: {path.name} says success = "
-                        f"{info.get('success')!r} (commit {info.get('commit', 'unknown')}); "
-                        f"rebuild before scoring")
-        return problems
     finished = _parse_time(info.get("finished"))
     if finished is None:
         problems.append(f"{path.name} gives no valid 'finished' time "

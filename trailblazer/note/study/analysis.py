@@ -71,8 +71,12 @@ def tornado(design, table) -> dict:
     return out
 
 
-def morris_indices(design, table, num_levels: int = 4) -> dict:
-    """Morris mu*, mu* confidence and sigma per statement and parameter (SALib)."""
+def morris_indices(design, table, num_levels: int = 4, seed: int | None = None) -> dict:
+    """Morris mu*, mu* confidence and sigma per statement and parameter (SALib).
+
+    ``seed`` seeds SALib's bootstrap of the mu* confidence intervals (None: unseeded, the
+    intervals change from call to call).
+    """
     from SALib.analyze import morris
 
     rows = [i for i, d in enumerate(design) if d.stage == "morris"]
@@ -86,7 +90,8 @@ def morris_indices(design, table, num_levels: int = 4) -> dict:
         y, basis = _response(sub)
         with warnings.catch_warnings():     # a constant response: mu* = 0, said by SALib
             warnings.simplefilter("ignore", UserWarning)
-            res = morris.analyze(prob, x, y, num_levels=num_levels, print_to_console=False)
+            res = morris.analyze(prob, x, y, num_levels=num_levels, print_to_console=False,
+                                 seed=None if seed is None else int(seed))
         out[key] = {"basis": basis,
                     "mu_star": dict(zip(prob["names"], map(float, res["mu_star"]), strict=True)),
                     "mu_star_conf": dict(zip(prob["names"], map(float, res["mu_star_conf"]),

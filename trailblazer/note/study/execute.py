@@ -18,13 +18,14 @@ from trailblazer.note.study import analysis, design
 from trailblazer.note.study.batch import run_batch
 from trailblazer.note.study.register import geometry_label, parameters
 from trailblazer.note.study.runner import (
-    STUDY_VERSION,
     StudySettings,
     evaluate_points,
     onset_thresholds_deg,
+    study_version,
 )
 from trailblazer.note.study.tables import register_digest
 from trailblazer.note.study.trajectories import RUNS
+from trailblazer.publish.lock import directory_lock
 from trailblazer.validate import check_greater
 
 __all__ = ["run_study", "oat_importance", "envelope_records", "point_of_label",
@@ -97,7 +98,8 @@ def run_study(n_runs: int = 1000, *, workers: int = 1, scheduler: str | None = N
     workers, scheduler, settings, progress
         See :func:`trailblazer.note.study.runner.evaluate_points`.
     seed : int
-        Seed of the Morris and Sobol designs (the same seed gives the same study).
+        Seed of the Morris and Sobol designs and of SALib's bootstrap of the Morris
+        confidence intervals (the same seed gives the same study, every stored number).
     morris, sobol, factorial : bool
         Which stages to run besides one-at-a-time.
 
@@ -110,9 +112,25 @@ def run_study(n_runs: int = 1000, *, workers: int = 1, scheduler: str | None = N
         :func:`analysis.claim_summary`), ``geometry`` (the afterbody outputs of every antenna
         geometry of the listed points, by :func:`.sensitivity.geometry_label`, then model),
         ``counts`` and ``seconds``.
+
+    Raises
+    ------
+    trailblazer.publish.lock.DirectoryLocked
+        When another process runs a study on the same cache (``settings.cache_dir``).
     """
     n_runs = int(check_greater("n_runs", n_runs, 0))
     settings = settings or StudySettings()
+    if settings.cache_dir is None:
+        return _run_study(n_runs, workers, scheduler, seed, settings, progress, morris, sobol,
+                          factorial)
+    # one study at a time per cache: a second one would redo every run beside the first
+    with directory_lock(settings.cache_dir, "study"):
+        return _run_study(n_runs, workers, scheduler, seed, settings, progress, morris, sobol,
+                          factorial)
+
+
+def _run_study(n_runs, workers, scheduler, seed, settings, progress, morris, sobol,
+               factorial) -> dict:
     start = time.perf_counter()
     oat = design.oat_points()
     n_params = len(parameters())
@@ -126,7 +144,8 @@ def run_study(n_runs: int = 1000, *, workers: int = 1, scheduler: str | None = N
                             scheduler=scheduler, progress=progress)
     table1 = analysis.statement_values(phase1, eval1)
     tornado = analysis.tornado(phase1, table1)
-    morris_result = analysis.morris_indices(phase1, table1) if morris else {}
+    # SALib's bootstrap of mu_star_conf draws random numbers: seed it from the study's seed
+    morris_result = analysis.morris_indices(phase1, table1, seed=seed) if morris else {}
     motion_keys = [s.key for s in analysis.STATEMENTS if s.group == "motion"]
     ranking = analysis.importance(morris_result) if morris else oat_importance(tornado)
     motion_ranking = (analysis.importance(morris_result, motion_keys) if morris
@@ -168,7 +187,7 @@ def run_study(n_runs: int = 1000, *, workers: int = 1, scheduler: str | None = N
     feasible = {"all": analysis.feasible_set(full, table),
                 "motion": analysis.feasible_set(full, table, motion_keys)}
     return _jsonable({
-        "register_digest": register_digest(), "version": STUDY_VERSION,
+        "register_digest": register_digest(), "version": study_version(),
         "settings": {"step_s": settings.step_s, "floor_ft": settings.floor_ft,
                      "slow_below_ft": settings.slow_below_ft,
                      "slow_step_s": settings.slow_step_s,

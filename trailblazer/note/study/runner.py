@@ -18,8 +18,17 @@ fixed order and integrates each batch with :func:`trailblazer.note.study.batch.r
   the cone reading and lip radius 0.7) moves by 0.002 deg. The build's kernels run BLAS on
   one thread (``trailblazer.publish.pipeline.KERNEL_ENV``), so in the book 1 and 2 workers
   agree as well.
-- **Resumable**: each finished batch is written to ``<cache_dir>/<hash>.json``, the hash
-  (SHA-256) being that of its runs' inputs; an interrupted study skips them when restarted.
+- **Cached by content**: each finished run is written to ``<cache_dir>/motion-<key>.json``
+  and each antenna geometry to ``<cache_dir>/afterbody-<key>.json``. The key (SHA-256) hashes
+  the task's inputs (:func:`run_key`: the run's aerodynamic tables, mass properties, start
+  and integration settings; a geometry's reading, lip radius and mesh), the source of every
+  package module the task's import closure holds (:mod:`.motion_task`,
+  :mod:`.afterbody_task`) and every data file those modules name
+  (:func:`trailblazer.publish.provenance.data_references`); the entry also lists, with their
+  hashes, the data files the task was seen to open while it ran, and is recomputed when one
+  of them changed. So a change to a module, a data file or an input recomputes exactly the
+  entries that depend on it, and an interrupted study resumes. Entries are written to a
+  temporary file and renamed; an unreadable entry is recomputed with a warning naming it.
 - **Progress**: a tqdm bar counts runs, with rate and time left.
 
 The afterbody numbers of each antenna geometry (:func:`.afterbody.afterbody_outputs`) are
@@ -32,24 +41,29 @@ import hashlib
 import json
 import math
 import os
+import warnings
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
+from trailblazer.note import data
 from trailblazer.note.study import afterbody, trajectories
-from trailblazer.note.study.batch import DEFAULT_STEP_S, SLOW_BELOW_FT, SLOW_STEP_S, run_batch
-from trailblazer.note.study.outputs import run_outputs
+from trailblazer.note.study.afterbody_task import afterbody_task
+from trailblazer.note.study.batch import DEFAULT_STEP_S, SLOW_BELOW_FT, SLOW_STEP_S
+from trailblazer.note.study.motion_task import motion_task
 from trailblazer.note.study.register import reading_value
+from trailblazer.publish import provenance
 from trailblazer.validate import check_greater
 
-__all__ = ["SCHEDULER_ENV", "MAX_BATCH", "STUDY_VERSION", "StudySettings", "evaluate_points",
-           "onset_thresholds_deg", "run_key"]
+__all__ = ["SCHEDULER_ENV", "MAX_BATCH", "CacheWarning", "StudySettings", "evaluate_points",
+           "onset_thresholds_deg", "run_key", "task_provenance", "study_version"]
 
 #: Environment variable with a Dask scheduler address (``tcp://host:8786``).
 SCHEDULER_ENV = "TRAILBLAZER_DASK_SCHEDULER"
-_VERSION = "study-5"     # change when the meaning of a cached result changes
-STUDY_VERSION = _VERSION
+#: The modules whose import closures make the two kinds of cached task.
+TASK_MODULES = {"motion": "trailblazer.note.study.motion_task",
+                "afterbody": "trailblazer.note.study.afterbody_task"}
 #: Largest automatic batch: one NumPy call costs about as much for 256 runs as for 64.
 MAX_BATCH = 512
 
@@ -91,14 +105,51 @@ def onset_thresholds_deg() -> tuple:
     return tuple(reading_value("boundary_reading", r) for r in afterbody.BOUNDARY_READINGS)
 
 
-def _digest(payload) -> str:
-    return hashlib.sha256(payload).hexdigest()
+class CacheWarning(UserWarning):
+    """A cache entry could not be read and is recomputed; the message names its file."""
+
+
+def task_provenance(module: str) -> dict:
+    """What a task of ``module`` depends on besides its inputs, with hashes.
+
+    Returns
+    -------
+    dict
+        ``modules``: ``{path relative to the repository: SHA-256}`` of every module of the
+        import closure (:func:`trailblazer.publish.provenance.module_closure`); ``data``: the
+        same for the data files those modules name; ``key``: one SHA-256 of both.
+    """
+    root = provenance.PACKAGE_DIR.parent
+    closure = provenance.module_closure([module])
+    files = [provenance.module_file(m) for m in closure]
+    modules = provenance.digest_manifest(files, root)
+    data_files = provenance.digest_manifest(
+        provenance.data_references(closure, data.DATA_DIR), data.DATA_DIR)
+    return {"modules": modules, "data": data_files,
+            "key": provenance.manifest_digest(modules, data_files)}
+
+
+def study_version() -> str:
+    """SHA-256 of the sources and data of a whole study (:mod:`.execute` and its closure).
+
+    A stored study result whose ``version`` differs came from other code or data.
+    """
+    return task_provenance("trailblazer.note.study.execute")["key"]
+
+
+def __getattr__(name):
+    if name == "STUDY_VERSION":   # computed on use: hashing reads files, never at import
+        return study_version()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def run_key(case, settings: StudySettings) -> str:
-    """SHA-256 of everything that determines a run's result (inputs and integration)."""
+    """SHA-256 of a run's inputs: tables, mass properties, start, integration settings.
+
+    The cache key of the run adds the sources and data of the motion task
+    (:func:`task_provenance`).
+    """
     h = hashlib.sha256()
-    h.update(_VERSION.encode())
     for array in (case.y0, case.ca, case.cn, case.xcp_over_diameter):
         h.update(np.ascontiguousarray(array, dtype=float).tobytes())
     scalars = (case.mass_kg, *case.inertia_kg_m2, case.gm_m3_s2, case.radius_m,
@@ -111,35 +162,16 @@ def run_key(case, settings: StudySettings) -> str:
     return h.hexdigest()
 
 
-def _motion_task(task):
-    """Worker: integrate one batch; return {run key: outputs}."""
-    _, names, items, steps, floor_ft, thresholds = task
-    cases = [replace(case, atmosphere=trajectories.atmosphere(name))
-             for (_, case), name in zip(items, names, strict=True)]
-    step_s, slow_below_ft, slow_step_s = steps
-    records = run_batch(cases, step_s=step_s, floor_ft=floor_ft, thresholds_deg=thresholds,
-                        slow_below_ft=slow_below_ft, slow_step_s=slow_step_s)
-    return {key: run_outputs(rec, thresholds) for (key, _), rec in zip(items, records,
-                                                                       strict=True)}
-
-
-def _afterbody_task(task):
-    """Worker: afterbody numbers of one geometry for both models."""
-    _, reading, lip_reading, mesh = task
-    lip = reading_value("lip_radius", lip_reading)
-    return {model: {**afterbody.afterbody_outputs(model, reading, lip, mesh=tuple(mesh)),
-                    **afterbody.near_base_outputs(model, reading, lip, mesh=tuple(mesh))}
-            for model in ("model1", "model2")}
-
-
 def _run_task(task):
-    return _motion_task(task) if task[0] == "motion" else _afterbody_task(task)
-
-
-def _task_key(task) -> str:
-    if task[0] == "motion":
-        return _digest(("motion:" + ",".join(k for k, _ in task[2])).encode())
-    return _digest(json.dumps([_VERSION, *task[:3], list(task[3])]).encode())
+    """Worker: run one task; return ``(result, data files it opened, relative to data/)``."""
+    data_dir = data.DATA_DIR
+    with provenance.FileRecorder([data_dir]) as recorder:
+        if task[0] == "motion":
+            result = motion_task(*task[1:])
+        else:
+            result = afterbody_task(*task[1:])
+    read = sorted(p.relative_to(data_dir.resolve()).as_posix() for p in recorder.files)
+    return result, read
 
 
 def _jsonable(value):
@@ -216,8 +248,9 @@ def evaluate_points(points, settings: StudySettings | None = None, *, workers: i
     dict
         ``runs``: one dict per point, ``{(model, damped): outputs}``; ``afterbody``: one dict
         per point, ``{model: afterbody outputs}``; ``n_runs`` (distinct runs), ``n_computed``
-        (runs integrated now, the rest came from the cache or ``known``), ``run_keys`` per
-        point, ``outputs`` by run key.
+        (runs integrated now, the rest came from the cache or ``known``),
+        ``n_afterbody_computed`` (geometries computed now), ``run_keys`` per point,
+        ``outputs`` by run key.
     """
     known = dict(known or {})
     workers = int(check_greater("workers", workers, 0))
@@ -234,9 +267,16 @@ def evaluate_points(points, settings: StudySettings | None = None, *, workers: i
             keys[(model, damped)] = key
             cases.setdefault(key, case)
         keys_of_point.append(keys)
+    cache = _Cache(settings.cache_dir)
+    outputs = dict(known)
+    for key in cases:
+        if key not in outputs:
+            hit = cache.get("motion", key)
+            if hit is not None:
+                outputs[key] = hit
     # the atmosphere travels by name: the workers rebuild (and cache) the tables
     new = [(key, replace(case, atmosphere=None), case.atmosphere.name)
-           for key, case in cases.items() if key not in known]
+           for key, case in cases.items() if key not in outputs]
     tasks = []
     size = settings.batch_size or max(1, min(MAX_BATCH, math.ceil(len(new) / 2)))
     for start in range(0, len(new), size):
@@ -246,37 +286,83 @@ def evaluate_points(points, settings: StudySettings | None = None, *, workers: i
                       settings.floor_ft, thresholds))
     geometries = sorted({(p["boundary_reading"], p["lip_radius"]) for p in points}
                         if afterbody_outputs else ())
-    tasks += [("afterbody", r, lip, tuple(settings.afterbody_mesh)) for r, lip in geometries]
-
-    results, todo = {}, []
-    cache = Path(settings.cache_dir) if settings.cache_dir is not None else None
-    if cache is not None:
-        cache.mkdir(parents=True, exist_ok=True)
-    for i, task in enumerate(tasks):
-        path = cache / f"{_task_key(task)}.json" if cache is not None else None
-        if path is not None and path.is_file():
-            results[i] = _from_json(json.loads(path.read_text()))
+    geometry_outputs, geometry_keys = {}, {}
+    for reading, lip_reading in geometries:
+        lip = reading_value("lip_radius", lip_reading)
+        key = provenance.manifest_digest(reading, lip, list(settings.afterbody_mesh))
+        hit = cache.get("afterbody", key)
+        if hit is not None:
+            geometry_outputs[(reading, lip_reading)] = hit
         else:
-            todo.append(i)
-    sizes = [len(tasks[i][2]) if tasks[i][0] == "motion" else 0 for i in todo]
+            geometry_keys[len(tasks)] = ((reading, lip_reading), key)
+            tasks.append(("afterbody", reading, lip, tuple(settings.afterbody_mesh)))
+    sizes = [len(t[2]) if t[0] == "motion" else 0 for t in tasks]
     n_computed = int(sum(sizes))
-    for j, result in _execute([tasks[i] for i in todo], sizes, workers, scheduler, progress,
-                              "motion runs"):
-        i = todo[j]
-        results[i] = result
-        if cache is not None:
-            path = cache / f"{_task_key(tasks[i])}.json"
-            tmp = path.with_suffix(".tmp")
-            tmp.write_text(json.dumps(_jsonable(result), sort_keys=True))
-            tmp.replace(path)
-    outputs, geometry_outputs = dict(known), {}
-    for i, task in enumerate(tasks):
-        if task[0] == "motion":
-            outputs.update(results[i])
+    for i, (result, read) in _execute(tasks, sizes, workers, scheduler, progress,
+                                      "motion runs"):
+        if tasks[i][0] == "motion":
+            outputs.update(result)
+            for key, value in result.items():
+                cache.put("motion", key, value, read)
         else:
-            geometry_outputs[(task[1], task[2])] = results[i]
+            geometry, key = geometry_keys[i]
+            geometry_outputs[geometry] = result
+            cache.put("afterbody", key, result, read)
     runs = [{run: outputs[key] for run, key in keys.items()} for keys in keys_of_point]
     after = [geometry_outputs.get((p["boundary_reading"], p["lip_radius"]), {})
              for p in points]
     return {"runs": runs, "afterbody": after, "n_runs": len(cases), "n_computed": n_computed,
+            "n_afterbody_computed": len(geometry_keys),
             "run_keys": keys_of_point, "outputs": {k: outputs[k] for k in cases}}
+
+
+class _Cache:
+    """Entries ``<folder>/<kind>-<key>.json`` keyed by inputs, sources and data (see top)."""
+
+    def __init__(self, folder):
+        self.folder = Path(folder) if folder is not None else None
+        self.provenance = {}
+        if self.folder is not None:
+            self.folder.mkdir(parents=True, exist_ok=True)
+
+    def _path(self, kind: str, key: str) -> Path:
+        if kind not in self.provenance:
+            self.provenance[kind] = task_provenance(TASK_MODULES[kind])
+        digest = provenance.manifest_digest(key, self.provenance[kind]["key"])
+        return self.folder / f"{kind}-{digest}.json"
+
+    def get(self, kind: str, key: str):
+        """The cached result, or None (missing, unreadable: warned, or its data changed)."""
+        if self.folder is None:
+            return None
+        path = self._path(kind, key)
+        if not path.is_file():
+            return None
+        try:
+            entry = json.loads(path.read_text(encoding="utf-8"))
+            result, read = entry["result"], entry["read"]
+            if not isinstance(read, dict):
+                raise TypeError("'read' is not an object")
+        except (OSError, ValueError, KeyError, TypeError) as exc:
+            warnings.warn(f"study cache entry {path} is unreadable ({exc}); recomputing it",
+                          CacheWarning, stacklevel=3)
+            return None
+        if provenance.changed_entries(read, data.DATA_DIR):
+            return None
+        return _from_json(result)
+
+    def put(self, kind: str, key: str, result, read) -> None:
+        """Write an entry atomically (a temporary file of this process, then a rename)."""
+        if self.folder is None:
+            return
+        path = self._path(kind, key)
+        manifest = provenance.digest_manifest([data.DATA_DIR / rel for rel in read],
+                                              data.DATA_DIR)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        try:
+            tmp.write_text(json.dumps({"kind": kind, "result": _jsonable(result),
+                                       "read": manifest}, sort_keys=True), encoding="utf-8")
+            os.replace(tmp, path)
+        finally:
+            if tmp.exists():
+                tmp.unlink()
