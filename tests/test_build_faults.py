@@ -469,6 +469,13 @@ def test_worker_of_a_killed_build_ends_with_its_kernel(tmp_path):
     for proc in alive:  # do not leave them behind even when the test fails
         proc.kill()
     assert not alive, f"orphans: {[p.pid for p in alive]}"
+    # the build-info written at the start still says running: claims and pdf refuse it
+    from trailblazer.publish.buildinfo import read_info, unfinished
+
+    info = read_info(tmp_path / "build")
+    assert info["status"] == "running" and info["finished"] is None
+    assert info["pid"] == process.pid
+    assert "did not finish" in unfinished(tmp_path / "build")[0]
 
 
 def test_no_keyboard_interrupt_line_in_a_parallel_build(fast_build):
@@ -525,3 +532,120 @@ def test_P01_plain_papermill_types_fast(tmp_path, value, rows, error):
     else:
         assert result.returncode != 0
         assert error in result.stderr, result.stderr[-3000:]
+
+
+# --- one build per directory; the build-info file; unfinished builds are refused ------------
+
+HOLDER = """\
+import sys, time
+from trailblazer.publish.lock import directory_lock
+with directory_lock(sys.argv[1], sys.argv[2]):
+    print("locked", flush=True)
+    time.sleep(600)
+"""
+
+
+def _holder(folder: Path, what: str) -> subprocess.Popen:
+    """A second, real process holding the lock of ``folder``."""
+    process = subprocess.Popen([sys.executable, "-c", HOLDER, str(folder), what],
+                               stdout=subprocess.PIPE, text=True, cwd=ROOT)
+    assert process.stdout.readline().strip() == "locked"
+    return process
+
+
+def test_second_build_is_refused_naming_the_holder_and_a_dead_holders_lock_is_taken(mini):
+    from trailblazer.publish.lock import DirectoryLocked, directory_lock, lock_holder
+
+    build = mini["build"]
+    holder = _holder(build, "build")
+    try:
+        with pytest.raises(DirectoryLocked) as refused:
+            with directory_lock(build, "build"):
+                pass
+        message = str(refused.value)
+        assert f"PID {holder.pid}" in message and "directory_lock" in message
+        assert str(build) in message
+        result = build_mini(mini, "--no-book")
+        assert result.returncode == 1
+        assert f"is in use by PID {holder.pid}" in result.stderr
+        assert "running" not in result.stderr       # nothing was started
+    finally:
+        holder.kill()                               # SIGKILL: no clean-up of its lock file
+        holder.wait()
+    assert lock_holder(build)["pid"] == holder.pid  # the dead holder's record is still there
+    with directory_lock(build, "build") as record:
+        assert record["pid"] == os.getpid()
+        assert lock_holder(build)["pid"] == os.getpid()
+
+
+def _write_info(build: Path, **fields) -> None:
+    info = {"format": 1, "commit": "abc1234", "started": "2026-01-01T00:00:00Z",
+            "finished": "2026-01-01T00:01:00Z", "status": "ok", "success": True,
+            "pid": 4321, "command": "python -m trailblazer build"} | fields
+    (build / ".build-info.json").write_text(json.dumps(info))
+
+
+UNFINISHED = {
+    "running": ({"status": "running", "success": False, "finished": None},
+                "did not finish", "status 'running'"),
+    "failed": ({"status": "failed", "success": False, "failed": ["03_x.ipynb"]},
+               "did not succeed (03_x.ipynb failed)", "status 'failed'"),
+    "interrupted": ({"status": "interrupted", "success": False},
+                    "did not succeed", "status 'interrupted'"),
+    "missing end": ({"finished": None}, "gives no end time", "did not finish"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(UNFINISHED))
+def test_claims_refuses_an_unfinished_build_naming_why(tmp_path, case):
+    from trailblazer.note.claims.freshness import build_problems
+
+    fields, *words = UNFINISHED[case]
+    build = tmp_path / "build"
+    (build / "results").mkdir(parents=True)
+    (build / "results" / "01_cpmax.json").write_text("{}")
+    register = tmp_path / "claims.csv"
+    register.write_text("id\n")
+    os.utime(register, (0.0, 0.0))
+    _write_info(build)
+    assert build_problems(build, register) == []
+    _write_info(build, **fields)
+    problems = build_problems(build, register)
+    assert len(problems) == 1 and all(w in problems[0] for w in words), problems
+    assert "rebuild before scoring" in problems[0]
+
+
+@pytest.mark.parametrize("case", [*sorted(UNFINISHED), "no build info"])
+def test_pdf_refuses_an_unfinished_build_naming_why(tmp_path, monkeypatch, capfd, case):
+    import importlib
+
+    monkeypatch.syspath_prepend(str(ROOT))
+    tasks = importlib.import_module("tasks")
+    build = tmp_path / "build"
+    (build / "book_src").mkdir(parents=True)
+    (build / "book_src" / "_toc.yml").write_text("root: intro\n")
+    monkeypatch.setattr(tasks, "BUILD", build)
+    monkeypatch.setattr(tasks, "ensure_chromium", lambda: pytest.fail("went on to print"))
+    if case in UNFINISHED:
+        _write_info(build, **UNFINISHED[case][0])
+        words = UNFINISHED[case][1:]
+    else:
+        words = ("no build info", "did not record how it ended")
+    assert tasks.pdf([]) == 1
+    err = capfd.readouterr()
+    text = err.out + err.err
+    assert "pdf: not printed" in text and all(w in text for w in words), text
+
+
+def test_build_writes_its_build_info_at_the_end_with_status_and_input_keys(mini):
+    from trailblazer.publish.buildinfo import read_info
+
+    break_notebook(mini["notebooks"] / "01_cpmax.ipynb")
+    result = build_mini(mini, "--no-book")
+    assert result.returncode == 1
+    info = read_info(mini["build"])
+    assert info["status"] == "failed" and info["success"] is False
+    assert info["failed"] == ["01_cpmax.ipynb"] and info["finished"]
+    assert info["pid"] != os.getpid() and "build" in info["command"]
+    record = stamps.read_stamp(mini["build"] / "notebooks" / "04_table1.ipynb")
+    assert info["notebooks"] == {"04_table1.ipynb": record["inputs"]}

@@ -156,3 +156,72 @@ def test_figures_index_links_exist(fast_build):
     missing = [link for link in links if not (fast_build / "html" / link).is_file()]
     assert not missing, f"figures.md links to files the build does not publish: {missing}"
 
+
+
+def _notebook(path, source="x = 1"):
+    nb = nbformat.v4.new_notebook()
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
+                                 "language": "python"}
+    cell = nbformat.v4.new_code_cell("fast = False")
+    cell.metadata["tags"] = ["parameters"]
+    nb.cells = [cell, nbformat.v4.new_code_cell(source)]
+    nbformat.write(nb, path)
+    return path
+
+
+def test_only_also_reruns_the_scorecard_when_the_results_it_reads_changed(tmp_path):
+    """``build --only 07``: the scorecard (stage 2) reads 07's results; once 07 has written
+    new ones, the plan of stage 2 runs the scorecard too, so the book shows no stale page.
+    With 07's results unchanged it stays up to date."""
+    from trailblazer.publish import stamps
+    from trailblazer.publish.pipeline import ROOT as REPO
+    from trailblazer.publish.pipeline import _stages, _upstream, plan_stage
+
+    notebooks = tmp_path / "notebooks"
+    notebooks.mkdir()
+    nb07 = _notebook(notebooks / "07_aero.ipynb")
+    nb08 = _notebook(notebooks / "08_motion.ipynb")
+    nb99 = _notebook(notebooks / "99_scorecard.ipynb")
+    build = tmp_path / "build"
+    for folder in ("notebooks", "results"):
+        (build / folder).mkdir(parents=True)
+    hasher = stamps.InputHasher(REPO)
+    params = {nb.name: {"fast": True} for nb in (nb07, nb08, nb99)}
+
+    def executed(nb, outputs):
+        shutil.copy(nb, build / "notebooks" / nb.name)
+        for rel, text in outputs.items():
+            (build / rel).write_text(text)
+        return list(outputs)
+
+    out07 = executed(nb07, {"results/07_aero.json": '{"cn": 1.0}'})
+    out08 = executed(nb08, {"results/08_motion.json": '{"q": 2.0}'})
+    for nb, outputs in ((nb07, out07), (nb08, out08)):
+        stamps.write_stamp(build / "notebooks" / nb.name,
+                           stamps.input_key(hasher, nb, params[nb.name]), params[nb.name],
+                           build, outputs, {"files": {}, "build_files": {}, "listings": {}})
+    first, second = _stages(sorted(notebooks.glob("*.ipynb")))
+    assert second == [nb99]
+    upstream = _upstream(build, first)
+    executed(nb99, {"results/99_scorecard.json": "{}"})
+    stamps.write_stamp(build / "notebooks" / nb99.name,
+                       stamps.input_key(hasher, nb99, params[nb99.name], upstream),
+                       params[nb99.name], build, ["results/99_scorecard.json"],
+                       {"files": {}, "build_files": {}, "listings": {}})
+
+    def plan():
+        return plan_stage(second, [nb07], build, hasher, params, _upstream(build, first),
+                          only=True, force=False, later=True)
+
+    assert plan().run == [] and plan().added == []
+    # 07 ran again (--only 07) and wrote other numbers
+    out07 = executed(nb07, {"results/07_aero.json": '{"cn": 1.5}'})
+    stamps.write_stamp(build / "notebooks" / nb07.name,
+                       stamps.input_key(hasher, nb07, params[nb07.name]), params[nb07.name],
+                       build, out07, {"files": {}, "build_files": {}, "listings": {}})
+    again = plan()
+    assert [nb for nb, _ in again.run] == [nb99] and again.added == [nb99]
+    # without --only, stage 2 is planned the same way: stale, so it runs
+    plain = plan_stage(second, [nb07, nb08, nb99], build, hasher, params,
+                       _upstream(build, first), only=False, force=False, later=True)
+    assert [nb for nb, _ in plain.run] == [nb99] and plain.added == []

@@ -245,3 +245,67 @@ def test_tasks_open_only_data_files_their_cache_key_hashes():
         assert set(read) <= keyed, f"{module} task read {set(read) - keyed} unkeyed"
     assert "afterbodies.csv" not in runner.task_provenance(runner.TASK_MODULES["motion"])[
         "data"]
+
+
+# --- one study per cache; the same study on local workers and on a Dask scheduler ------------
+
+def test_second_study_on_one_cache_is_refused_naming_the_first(tmp_path):
+    import subprocess
+    import sys
+
+    from trailblazer.note.study.execute import run_study
+    from trailblazer.publish.lock import DirectoryLocked
+
+    holder = subprocess.Popen(
+        [sys.executable, "-c", "import sys, time\n"
+         "from trailblazer.publish.lock import directory_lock\n"
+         "with directory_lock(sys.argv[1], 'study'):\n"
+         "    print('locked', flush=True)\n    time.sleep(600)\n", str(tmp_path)],
+        stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "locked"
+        with pytest.raises(DirectoryLocked, match=f"study directory .* PID {holder.pid}"):
+            run_study(1, settings=StudySettings(**SETTINGS, cache_dir=tmp_path),
+                      progress=False)
+    finally:
+        holder.kill()
+        holder.wait()
+
+
+def _numbers_of(value, path="result"):
+    """Every number of a stored study result, by its path in the JSON."""
+    if isinstance(value, dict):
+        out = {}
+        for key, item in value.items():
+            out.update(_numbers_of(item, f"{path}.{key}"))
+        return out
+    if isinstance(value, list):
+        out = {}
+        for i, item in enumerate(value):
+            out.update(_numbers_of(item, f"{path}[{i}]"))
+        return out
+    return {path: value}
+
+
+def test_study_on_local_workers_and_on_a_dask_scheduler_stores_the_same_numbers():
+    """The whole small study (one at a time and Morris) twice: two joblib workers, then a
+    Dask scheduler with two workers on 127.0.0.1. Every stored number agrees, the Morris
+    confidence intervals included (SALib's bootstrap is seeded from the study's seed);
+    only the wall time differs."""
+    from dask.distributed import LocalCluster
+
+    from trailblazer.note.study.execute import run_study
+
+    settings = StudySettings(**SETTINGS)
+    kwargs = dict(seed=5, settings=settings, progress=False, sobol=False, factorial=False)
+    local = run_study(1, workers=2, **kwargs)
+    with LocalCluster(host="127.0.0.1", n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster:
+        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+        dask = run_study(1, scheduler=cluster.scheduler_address, **kwargs)
+    a, b = _numbers_of(local), _numbers_of(dask)
+    assert set(a) == set(b)
+    conf = [k for k in a if ".mu_star_conf." in k]
+    assert conf and any(a[k] for k in conf), "no Morris confidence interval to compare"
+    differ = [k for k in a if k != "result.seconds" and not _same(a[k], b[k])]
+    assert differ == [], differ[:10]

@@ -11,8 +11,8 @@ from trailblazer.note import bodies, claims
 from trailblazer.note.conditions import medium, physical_boundary_angle_deg
 from trailblazer.note.data import load_values
 from trailblazer.note.study import afterbody, sensitivity, tables
-from trailblazer.note.study.register import geometry_label, parameters
-from trailblazer.note.study.runner import _afterbody_task
+from trailblazer.note.study.afterbody_task import afterbody_task
+from trailblazer.note.study.register import geometry_label, parameters, reading_value
 from trailblazer.note.study.statements import STATEMENTS
 
 COARSE = (24, 12)
@@ -22,7 +22,7 @@ COARSE = (24, 12)
 def geometry():
     """Entries from the study's own afterbody tasks for all 2 x 4 antenna geometries."""
     lips = next(p for p in parameters() if p.name == "lip_radius").readings
-    outputs = {geometry_label(r, lip): _afterbody_task(("afterbody", r, lip, COARSE))
+    outputs = {geometry_label(r, lip): afterbody_task(r, reading_value("lip_radius", lip), COARSE)
                for r in afterbody.BOUNDARY_READINGS for lip in lips}
     return sensitivity.geometry_entries({"geometry": outputs,
                                          "settings": {"afterbody_mesh": list(COARSE)}})
