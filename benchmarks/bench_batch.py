@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from trailblazer.note.study import batch, execute, runner
+from trailblazer.note.study import batch, execute, motion_task
 from trailblazer.note.study.batch import TrajectoryRecord, _Atmosphere, _Model
 from trailblazer.note.study.runner import StudySettings
 from trailblazer.units import FT, LBF_FT2
@@ -254,13 +254,13 @@ def study_batches():
         calls.append((cases, kwargs, records, time.perf_counter() - start))
         return records
 
-    runner.run_batch = execute.run_batch = recording
+    motion_task.run_batch = execute.run_batch = recording
     try:
         with tempfile.TemporaryDirectory() as tmp:
             execute.run_study(N_RUNS, settings=StudySettings(cache_dir=tmp), progress=False,
                               morris=False, sobol=False, workers=1)
     finally:
-        runner.run_batch = execute.run_batch = original
+        motion_task.run_batch = execute.run_batch = original
     return calls
 
 

@@ -121,14 +121,23 @@ def module_closure(names, package_dir: Path = PACKAGE_DIR) -> list[str]:
     return sorted(seen)
 
 
-def _string_literals(path: Path) -> set[str]:
+_LITERALS: dict[tuple, frozenset] = {}
+
+
+def _string_literals(path: Path) -> frozenset:
     """String constants of a source, except dictionary keys (``note/schema.py`` keys its
     rules by file stem without reading the files)."""
-    tree = ast.parse(path.read_bytes(), filename=str(path))
-    keys = {id(k) for node in ast.walk(tree) if isinstance(node, ast.Dict) for k in node.keys}
-    return {node.value for node in ast.walk(tree)
+    stat = path.stat()
+    memo = (str(path), stat.st_mtime_ns, stat.st_size)
+    if memo not in _LITERALS:
+        tree = ast.parse(path.read_bytes(), filename=str(path))
+        keys = {id(k) for node in ast.walk(tree) if isinstance(node, ast.Dict)
+                for k in node.keys}
+        _LITERALS[memo] = frozenset(
+            node.value for node in ast.walk(tree)
             if isinstance(node, ast.Constant) and isinstance(node.value, str)
-            and id(node) not in keys}
+            and id(node) not in keys)
+    return _LITERALS[memo]
 
 
 def data_references(modules, data_dir: Path, package_dir: Path = PACKAGE_DIR) -> list[Path]:
