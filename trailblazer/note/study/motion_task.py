@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from trailblazer.atmosphere.tabulated import ARDC1959, US1976
-from trailblazer.note.study.batch import run_batch
+from trailblazer.motion.batch import run_batch
 from trailblazer.note.study.outputs import run_outputs
 
 __all__ = ["ATMOSPHERES", "motion_task"]
