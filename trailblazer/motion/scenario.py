@@ -37,7 +37,6 @@ import math
 import os
 import sys
 import tempfile
-import tomllib
 from pathlib import Path
 
 from trailblazer.motion.aero import AxisymmetricTableAero, NoAero, RateDamping
@@ -60,10 +59,13 @@ from trailblazer.motion.scenario_environment import (
     planet_from_table,
     wind_from_table,
 )
+from trailblazer.tomlfile import MAX_TOML_BYTES, TableReader, read_toml
 from trailblazer.units import FT, SLUG, SLUG_FT2, STANDARD_GRAVITY_FT_S2
 
 __all__ = [
     "ScenarioError",
+    "printable",
+    "MAX_SCENARIO_BYTES",
     "OutputError",
     "check_output_path",
     "write_time_history",
@@ -74,92 +76,15 @@ __all__ = [
 ]
 
 
-_NUMBER = (int, float)
-
 
 class ScenarioError(ValueError):
     """A malformed scenario; the message names the file, the key and the problem."""
 
 
-class _Reader:
-    """Typed, range-checked access to a TOML table that remembers which keys were used."""
+class _Reader(TableReader):
+    """The scenario files' :class:`~trailblazer.tomlfile.TableReader`: raises ScenarioError."""
 
-    def __init__(self, source, data, prefix=""):
-        self.source, self.data, self.prefix, self.used = source, data, prefix, set()
-
-    def fail(self, key, problem):
-        raise ScenarioError(f"{self.source}: key '{self.prefix}{key}': {problem}")
-
-    def has(self, key):
-        return key in self.data
-
-    def table(self, key, required=True):
-        if key not in self.data:
-            if required:
-                self.fail(key, "missing table")
-            return _Reader(self.source, {}, f"{self.prefix}{key}.")
-        self.used.add(key)
-        value = self.data[key]
-        if not isinstance(value, dict):
-            self.fail(key, f"must be a table, got {type(value).__name__}")
-        return _Reader(self.source, value, f"{self.prefix}{key}.")
-
-    def get(self, key, kind, default=None, required=False):
-        if key not in self.data:
-            if required:
-                self.fail(key, "missing (required)")
-            return default
-        self.used.add(key)
-        value = self.data[key]
-        if kind is float:
-            if isinstance(value, bool) or not isinstance(value, _NUMBER):
-                self.fail(key, f"must be a number, got {type(value).__name__} {value!r}")
-            value = float(value)
-            if not math.isfinite(value):
-                self.fail(key, f"must be finite, got {value}")
-        elif kind is str:
-            if not isinstance(value, str):
-                self.fail(key, f"must be a string, got {type(value).__name__} {value!r}")
-        return value
-
-    def number(self, key, lower=-math.inf, upper=math.inf, default=None, required=False,
-               strict_lower=False):
-        if key not in self.data and not required:
-            return default
-        value = self.get(key, float, default, required)
-        if value < lower or value > upper or (strict_lower and value == lower):
-            low = "(" if strict_lower else "["
-            self.fail(key, f"must be in {low}{lower}, {upper}], got {value}")
-        return value
-
-    def vector(self, key, length=3, required=False, default=None):
-        if key not in self.data:
-            if required:
-                self.fail(key, "missing (required)")
-            return default
-        self.used.add(key)
-        value = self.data[key]
-        if not isinstance(value, list) or (length and len(value) != length):
-            self.fail(key, f"must be a list of {length or 'some'} numbers, got {value!r}")
-        out = []
-        for item in value:
-            if isinstance(item, bool) or not isinstance(item, _NUMBER):
-                self.fail(key, f"must hold numbers only, got {item!r}")
-            out.append(float(item))
-        if not all(math.isfinite(v) for v in out):
-            self.fail(key, f"must hold finite numbers, got {value!r}")
-        return tuple(out)
-
-    def choice(self, key, choices, default=None, required=False):
-        value = self.get(key, str, default, required)
-        if value not in choices:
-            self.fail(key, f"must be one of {sorted(choices)}, got {value!r}")
-        return value
-
-    def finish(self):
-        unknown = sorted(set(self.data) - self.used)
-        if unknown:
-            self.fail(unknown[0], f"unknown key (allowed keys used here: {sorted(self.used)})")
+    error = ScenarioError
 
 
 def _aero(reader):
@@ -300,7 +225,9 @@ def parse_scenario(data: dict, source: str = "<scenario>") -> Simulation:
     duration = run.number("duration_s", 0, 1e6, required=True, strict_lower=True)
     step = run.number("output_step_s", 0, 1e4, default=0.1, strict_lower=True)
     floor_ft = run.number("altitude_floor_ft", 0, 3.0e7)
-    rows = output_rows(duration, step)
+    # a subnormal step gives an infinite ratio: no row count to take the floor of
+    ratio = duration / step
+    rows = output_rows(duration, step) if math.isfinite(ratio) else math.inf
     if rows > MAX_OUTPUT_ROWS:
         run.fail("output_step_s", f"duration_s / output_step_s = {duration:g} / {step:g} "
                                   f"gives {rows} output rows, above the budget of "
@@ -359,7 +286,18 @@ def parse_scenario(data: dict, source: str = "<scenario>") -> Simulation:
         raise ScenarioError(f"{source}: {exc}") from None
 
 
-_BOM = b"\xef\xbb\xbf"
+#: Largest scenario file read, bytes (:data:`trailblazer.tomlfile.MAX_TOML_BYTES`).
+MAX_SCENARIO_BYTES = MAX_TOML_BYTES
+
+
+def printable(text: str) -> str:
+    """``text`` with control and other unprintable characters escaped (``\\n``, ``\\x1b``).
+
+    A scenario's name is echoed to the terminal; a newline or an ANSI escape in it must not
+    forge a line (``error: ...``) or change the terminal.
+    """
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
+                   for c in text)
 
 
 def load_scenario(path) -> Simulation:
@@ -372,27 +310,7 @@ def load_scenario(path) -> Simulation:
         be read (missing, a directory, no permission), is not UTF-8 text or not valid TOML.
     """
     path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise ScenarioError(f"{path}: file not found") from None
-    except IsADirectoryError:
-        raise ScenarioError(f"{path}: is a directory, not a scenario file") from None
-    except OSError as exc:
-        raise ScenarioError(f"{path}: cannot be read: {exc.strerror or exc}") from None
-    if raw.startswith(_BOM):
-        raise ScenarioError(f"{path}: starts with a UTF-8 byte-order mark (BOM), which TOML "
-                            "does not allow; save the file as UTF-8 without BOM")
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = raw[:exc.start].count(b"\n") + 1
-        raise ScenarioError(f"{path}: not UTF-8 text (byte 0x{raw[exc.start]:02x} at line "
-                            f"{line}); a scenario is a TOML text file") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+    data = read_toml(path, ScenarioError, what="scenario file")
     return parse_scenario(data, source=path.name)
 
 
@@ -536,8 +454,10 @@ def simulate_command(scenario_path, output_path, progress=True) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
 
+    shown = printable(sim.name)
+
     def report(time_s, altitude_m):
-        print(f"{sim.name}: t = {time_s:8.2f} s, altitude = {altitude_m / FT:11.1f} ft",
+        print(f"{shown}: t = {time_s:8.2f} s, altitude = {altitude_m / FT:11.1f} ft",
               file=sys.stderr)
 
     interval = min(max(sim.duration_s / 20.0, 1e-3), 1.0)
@@ -546,17 +466,17 @@ def simulate_command(scenario_path, output_path, progress=True) -> int:
         result, table = run_scenario(sim, progress=report if progress else None,
                                      progress_interval_s=interval)
     except KeyboardInterrupt:
-        print(f"error: {sim.name}: interrupted; nothing written to {output_path}",
+        print(f"error: {shown}: interrupted; nothing written to {output_path}",
               file=sys.stderr)
         return 130
     except SimulationError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+        print(f"error: {printable(str(exc))}", file=sys.stderr)
         if exc.result is None or exc.result.time_s.size == 0:
             return 3
         code, result, partial = 3, exc.result, True
         table = time_history(result)
     except ValueError as exc:
-        print(f"error: {sim.name}: {exc}", file=sys.stderr)
+        print(f"error: {shown}: {printable(str(exc))}", file=sys.stderr)
         return 3
     try:
         write_time_history(table, output_path)
@@ -564,7 +484,7 @@ def simulate_command(scenario_path, output_path, progress=True) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 4
     what = "stopped by the guard" if partial else "ended"
-    print(f"{sim.name}: {what} ({result.status}) at t = {result.time_s[-1]:.6g} s, altitude "
+    print(f"{shown}: {what} ({result.status}) at t = {result.time_s[-1]:.6g} s, altitude "
           f"{table['altitudeMsl_ft'].iloc[-1]:.1f} ft; {len(table)} rows -> {output_path}",
           file=sys.stderr)
     return code

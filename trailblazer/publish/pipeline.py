@@ -49,7 +49,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import trailblazer
-from trailblazer.publish import buildinfo, stamps
+from trailblazer.publish import buildinfo, lifetime, stamps
 from trailblazer.publish.export import git_commit, repo_root
 from trailblazer.publish.lock import DirectoryLocked, directory_lock
 from trailblazer.publish.parameters import ParameterError, parse_value, resolve_parameters
@@ -255,7 +255,9 @@ class _Runner:
             job.process = subprocess.Popen(
                 [sys.executable, "-m", "trailblazer.publish.worker", str(paths["spec"])],
                 stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT, env=env,
-                cwd=str(cwd), start_new_session=True)
+                cwd=str(cwd), start_new_session=True,
+                # a build killed outright: the worker unwinds and ends its kernel
+                preexec_fn=lifetime.parent_death_preexec(signal.SIGTERM))
         job.started = time.perf_counter()
         job.work = paths
         self.running.append(job)
@@ -293,7 +295,7 @@ class _Runner:
         except (OSError, ValueError, KeyError, TypeError):
             tail = _tail(paths["log"])
             error = (f"notebook {name}: its worker ended with code {job.process.returncode} "
-                     f"and no result (log: {paths['log']}){tail}")
+                     f"and no result (log: {paths['log']}){tail}{_disk_full(self.build_dir)}")
         outputs = self._outputs_written(job)
         executed = self.build_dir / "notebooks" / name
         if error is None:
@@ -313,6 +315,8 @@ class _Runner:
                 error += f" (executed copy: {failed}; log: {paths['log']})"
         for key in ("spec", "result", "outputs_log", "record"):
             _remove(paths[key])
+        if error is not None:
+            _note_in_empty_log(paths["log"], error)
         return error, seconds
 
     def stop_all(self) -> list[str]:
@@ -326,6 +330,36 @@ class _Runner:
             names.append(job.notebook.name)
         self.running = []
         return names
+
+
+#: Free space below which a worker that ended without a result is said to have hit a full
+#: disk, bytes (its log, on the same disk, is then often empty).
+DISK_FULL_BYTES = 1 << 20
+
+
+def _disk_full(build_dir: Path) -> str:
+    """``"; ENOSPC: ..."`` when the build directory's file system is (nearly) full, else ""."""
+    try:
+        usage = shutil.disk_usage(build_dir)
+    except OSError:
+        return ""
+    if usage.free >= DISK_FULL_BYTES:
+        return ""
+    return (f"; ENOSPC: no space left on device: the file system of {build_dir} has "
+            f"{usage.free} bytes free")
+
+
+def _note_in_empty_log(log: Path, error: str) -> None:
+    """Write ``error`` into a worker's log that stayed empty (its writes hit a full disk).
+
+    Called after the failed run's outputs were removed, so there is usually room again; a
+    log that still cannot be written is left as it is (the build's message says why).
+    """
+    try:
+        if log.is_file() and log.stat().st_size == 0:
+            log.write_text(f"[trailblazer build] {error}\n", encoding="utf-8")
+    except OSError:
+        pass
 
 
 def _tail(log: Path, lines: int = 15) -> str:
@@ -622,7 +656,8 @@ def build_book(book_dir: Path, build_dir: Path, *, force: bool = False) -> Path:
     try:
         with _signals_raise(), log_path.open("w") as log:
             process = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=log,
-                                       stderr=subprocess.STDOUT, start_new_session=True)
+                                       stderr=subprocess.STDOUT, start_new_session=True,
+                                       preexec_fn=lifetime.parent_death_preexec())
             try:
                 while process.poll() is None:
                     time.sleep(0.1)

@@ -53,7 +53,7 @@ from trailblazer.note.study.afterbody_task import afterbody_task
 from trailblazer.note.study.batch import DEFAULT_STEP_S, SLOW_BELOW_FT, SLOW_STEP_S
 from trailblazer.note.study.motion_task import motion_task
 from trailblazer.note.study.register import reading_value
-from trailblazer.publish import provenance
+from trailblazer.publish import lifetime, provenance
 from trailblazer.validate import check_greater
 
 __all__ = ["SCHEDULER_ENV", "MAX_BATCH", "CacheWarning", "StudySettings", "evaluate_points",
@@ -196,9 +196,11 @@ def _execute(tasks, sizes, workers, scheduler, progress, description):
                smoothing=0.1)
     try:
         if scheduler:
-            from dask.distributed import Client, as_completed
+            from dask.distributed import as_completed
 
-            with Client(scheduler) as client:
+            from trailblazer.note.study.scheduler import connect
+
+            with connect(scheduler) as client:   # short timeout; checks the peer and workers
                 futures = {client.submit(_run_task, t, pure=False): i
                            for i, t in enumerate(tasks)}
                 for future in as_completed(futures):
@@ -208,7 +210,10 @@ def _execute(tasks, sizes, workers, scheduler, progress, description):
         else:
             from joblib import Parallel, delayed
 
-            parallel = Parallel(n_jobs=workers, return_as="generator_unordered")
+            # each loky worker ends with the study, even when the study is killed (-9),
+            # and leaves Ctrl-C to the study
+            parallel = Parallel(n_jobs=workers, return_as="generator_unordered",
+                                initializer=lifetime.pool_worker_initializer)
             for i, result in parallel(delayed(_indexed)(i, t) for i, t in enumerate(tasks)):
                 bar.update(sizes[i])
                 yield i, result
@@ -217,6 +222,7 @@ def _execute(tasks, sizes, workers, scheduler, progress, description):
 
 
 def _indexed(i, task):
+    lifetime.end_with_parent()   # a joblib worker ends with the study, even on kill -9
     return i, _run_task(task)
 
 
