@@ -144,26 +144,133 @@ def test_unchanged_inputs_are_not_executed_again_and_outputs_stay_identical(mini
     assert "01_cpmax.ipynb ok" in edited.stderr and "04_table1.ipynb up to date" in edited.stderr
 
 
-def test_input_key_follows_package_data_notebook_and_parameters(tmp_path):
-    package, data, notebook = tmp_path / "pkg", tmp_path / "data", tmp_path / "nb.ipynb"
-    package.mkdir()
-    data.mkdir()
-    (package / "m.py").write_text("x = 1\n")
-    (data / "d.csv").write_text("a,b\n")
+def test_input_key_follows_notebook_parameters_and_requirements(tmp_path):
+    notebook = tmp_path / "nb.ipynb"
+    (tmp_path / "requirements.txt").write_text("numpy==2.0.0\n")
     notebook.write_text("{}")
 
     def key(parameters=None):
-        hasher = stamps.InputHasher(package, data, tmp_path)
+        hasher = stamps.InputHasher(tmp_path)
         return stamps.input_key(hasher, notebook, parameters or {"fast": True})
 
     first = key()
     assert key() == first
     assert key({"fast": False}) != first
-    for path, text in ((package / "m.py", "x = 2\n"), (data / "d.csv", "a,c\n"),
-                       (notebook, '{"a": 1}'), (data / "new.csv", "")):
+    for path, text in ((notebook, '{"a": 1}'), (tmp_path / "requirements.txt", "x==1\n")):
         old = key()
         path.write_text(text)
         assert key() != old, f"changing {path.name} did not change the input key"
+
+
+# --- notebook grain: what a run imported and opened decides whether it reruns -------------
+
+def _notebook_modules(path: Path, package_dir: Path) -> dict[str, str]:
+    """The package modules a notebook imports, with their files in ``package_dir``: what the
+    worker's record holds after a run (``sys.modules``), from the import statements."""
+    import ast
+
+    from trailblazer.publish import provenance
+
+    names = set()
+    for cell in nbformat.read(path, as_version=4).cells:
+        if cell.cell_type != "code":
+            continue
+        try:
+            tree = ast.parse(cell.source)
+        except SyntaxError:
+            continue
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("trailblazer"):
+                names |= {node.module, *(f"{node.module}.{a.name}" for a in node.names)}
+            elif isinstance(node, ast.Import):
+                names |= {a.name for a in node.names if a.name.startswith("trailblazer")}
+    closure = provenance.module_closure(names, package_dir)
+    return {name: str(provenance.module_file(name, package_dir)) for name in closure}
+
+
+@pytest.fixture
+def recorded(tmp_path):
+    """A copy of the package and data/, and a build where every committed notebook has an
+    executed copy and an inputs record of the modules it imports and the data it opens."""
+    from trailblazer.publish import provenance
+
+    root = tmp_path / "repo"
+    shutil.copytree(ROOT / "trailblazer", root / "trailblazer",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(ROOT / "data", root / "data")
+    build = tmp_path / "build"
+    (build / "notebooks").mkdir(parents=True)
+    hasher = stamps.InputHasher(root)
+    keys = {}
+    for nb in sorted((ROOT / "notebooks").glob("*.ipynb")):
+        modules = _notebook_modules(nb, root / "trailblazer")
+        opened = [str(p) for p in provenance.data_references(modules, root / "data",
+                                                             root / "trailblazer")]
+        listed = []
+        if "trailblazer.note.data" in modules:   # value_files(): lists data/, opens each CSV
+            listed.append(str(root / "data"))
+            opened += [str(p) for p in sorted((root / "data").glob("*.csv"))]
+        record = {"modules": modules, "opened": opened, "listed": listed}
+        executed = build / "notebooks" / nb.name
+        shutil.copy(nb, executed)
+        keys[nb.name] = stamps.input_key(hasher, nb, {"fast": True})
+        stamps.write_stamp(executed, keys[nb.name], {"fast": True}, build, [],
+                           stamps.dependencies(record, root, build))
+    return {"root": root, "build": build, "keys": keys}
+
+
+def _stale(recorded) -> set[str]:
+    return {name for name, key in recorded["keys"].items()
+            if not stamps.is_fresh(recorded["build"] / "notebooks" / name, key,
+                                   recorded["build"], recorded["root"])}
+
+
+def test_comment_in_the_wind_model_makes_stale_only_the_notebooks_that_import_it(recorded):
+    assert _stale(recorded) == set()
+    importers = {name for name in recorded["keys"]
+                 if "trailblazer/motion/wind.py" in stamps.read_stamp(
+                     recorded["build"] / "notebooks" / name)["depends"]["files"]}
+    assert importers and importers != set(recorded["keys"])
+    wind = recorded["root"] / "trailblazer" / "motion" / "wind.py"
+    wind.write_text(wind.read_text() + "\n# a comment added by the test\n")
+    assert _stale(recorded) == importers
+    reasons = stamps.stale_reasons(recorded["build"] / "notebooks" / sorted(importers)[0],
+                                   recorded["keys"][sorted(importers)[0]], recorded["build"],
+                                   recorded["root"])
+    assert reasons == ["trailblazer/motion/wind.py changed"]
+
+
+def test_new_unrelated_data_file_makes_no_notebook_stale(recorded):
+    data = recorded["root"] / "data"
+    (data / "zz_unrelated_notes.txt").write_text("nothing any notebook reads\n")
+    (data / "zz_new_folder").mkdir()
+    (data / "zz_new_folder" / "points.csv").write_text("x,y\n")
+    assert _stale(recorded) == set()
+    # a new value file is another matter: value_files() lists data/*.csv
+    (data / "zz_new_values.csv").write_text("key,value\n")
+    assert _stale(recorded) and _stale(recorded) == {
+        name for name in recorded["keys"] if stamps.read_stamp(
+            recorded["build"] / "notebooks" / name)["depends"]["listings"]}
+
+
+def test_changed_data_value_makes_stale_the_notebooks_that_read_the_file(recorded):
+    csv = recorded["root"] / "data" / "afterbodies.csv"
+    readers = {name for name in recorded["keys"]
+               if "data/afterbodies.csv" in stamps.read_stamp(
+                   recorded["build"] / "notebooks" / name)["depends"]["files"]}
+    assert readers and readers != set(recorded["keys"])
+    csv.write_text(csv.read_text().replace("0.02,", "0.01,", 1))
+    assert _stale(recorded) == readers
+
+
+def test_notebook_without_a_record_of_its_dependencies_is_stale(recorded):
+    name = "01_cpmax.ipynb"
+    executed = recorded["build"] / "notebooks" / name
+    stamps.write_stamp(executed, recorded["keys"][name], {"fast": True}, recorded["build"],
+                       [], None)
+    assert _stale(recorded) == {name}
+    assert stamps.stale_reasons(executed, recorded["keys"][name], recorded["build"],
+                                recorded["root"]) == ["no record of what it imported and read"]
 
 
 # --- C12 and the newcomer's "change a parameter, regenerate one figure" ---------------------
@@ -362,6 +469,13 @@ def test_worker_of_a_killed_build_ends_with_its_kernel(tmp_path):
     for proc in alive:  # do not leave them behind even when the test fails
         proc.kill()
     assert not alive, f"orphans: {[p.pid for p in alive]}"
+    # the build-info written at the start still says running: claims and pdf refuse it
+    from trailblazer.publish.buildinfo import read_info, unfinished
+
+    info = read_info(tmp_path / "build")
+    assert info["status"] == "running" and info["finished"] is None
+    assert info["pid"] == process.pid
+    assert "did not finish" in unfinished(tmp_path / "build")[0]
 
 
 def test_no_keyboard_interrupt_line_in_a_parallel_build(fast_build):
@@ -418,3 +532,120 @@ def test_P01_plain_papermill_types_fast(tmp_path, value, rows, error):
     else:
         assert result.returncode != 0
         assert error in result.stderr, result.stderr[-3000:]
+
+
+# --- one build per directory; the build-info file; unfinished builds are refused ------------
+
+HOLDER = """\
+import sys, time
+from trailblazer.publish.lock import directory_lock
+with directory_lock(sys.argv[1], sys.argv[2]):
+    print("locked", flush=True)
+    time.sleep(600)
+"""
+
+
+def _holder(folder: Path, what: str) -> subprocess.Popen:
+    """A second, real process holding the lock of ``folder``."""
+    process = subprocess.Popen([sys.executable, "-c", HOLDER, str(folder), what],
+                               stdout=subprocess.PIPE, text=True, cwd=ROOT)
+    assert process.stdout.readline().strip() == "locked"
+    return process
+
+
+def test_second_build_is_refused_naming_the_holder_and_a_dead_holders_lock_is_taken(mini):
+    from trailblazer.publish.lock import DirectoryLocked, directory_lock, lock_holder
+
+    build = mini["build"]
+    holder = _holder(build, "build")
+    try:
+        with pytest.raises(DirectoryLocked) as refused:
+            with directory_lock(build, "build"):
+                pass
+        message = str(refused.value)
+        assert f"PID {holder.pid}" in message and "directory_lock" in message
+        assert str(build) in message
+        result = build_mini(mini, "--no-book")
+        assert result.returncode == 1
+        assert f"is in use by PID {holder.pid}" in result.stderr
+        assert "running" not in result.stderr       # nothing was started
+    finally:
+        holder.kill()                               # SIGKILL: no clean-up of its lock file
+        holder.wait()
+    assert lock_holder(build)["pid"] == holder.pid  # the dead holder's record is still there
+    with directory_lock(build, "build") as record:
+        assert record["pid"] == os.getpid()
+        assert lock_holder(build)["pid"] == os.getpid()
+
+
+def _write_info(build: Path, **fields) -> None:
+    info = {"format": 1, "commit": "abc1234", "started": "2026-01-01T00:00:00Z",
+            "finished": "2026-01-01T00:01:00Z", "status": "ok", "success": True,
+            "pid": 4321, "command": "python -m trailblazer build"} | fields
+    (build / ".build-info.json").write_text(json.dumps(info))
+
+
+UNFINISHED = {
+    "running": ({"status": "running", "success": False, "finished": None},
+                "did not finish", "status 'running'"),
+    "failed": ({"status": "failed", "success": False, "failed": ["03_x.ipynb"]},
+               "did not succeed (03_x.ipynb failed)", "status 'failed'"),
+    "interrupted": ({"status": "interrupted", "success": False},
+                    "did not succeed", "status 'interrupted'"),
+    "missing end": ({"finished": None}, "gives no end time", "did not finish"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(UNFINISHED))
+def test_claims_refuses_an_unfinished_build_naming_why(tmp_path, case):
+    from trailblazer.note.claims.freshness import build_problems
+
+    fields, *words = UNFINISHED[case]
+    build = tmp_path / "build"
+    (build / "results").mkdir(parents=True)
+    (build / "results" / "01_cpmax.json").write_text("{}")
+    register = tmp_path / "claims.csv"
+    register.write_text("id\n")
+    os.utime(register, (0.0, 0.0))
+    _write_info(build)
+    assert build_problems(build, register) == []
+    _write_info(build, **fields)
+    problems = build_problems(build, register)
+    assert len(problems) == 1 and all(w in problems[0] for w in words), problems
+    assert "rebuild before scoring" in problems[0]
+
+
+@pytest.mark.parametrize("case", [*sorted(UNFINISHED), "no build info"])
+def test_pdf_refuses_an_unfinished_build_naming_why(tmp_path, monkeypatch, capfd, case):
+    import importlib
+
+    monkeypatch.syspath_prepend(str(ROOT))
+    tasks = importlib.import_module("tasks")
+    build = tmp_path / "build"
+    (build / "book_src").mkdir(parents=True)
+    (build / "book_src" / "_toc.yml").write_text("root: intro\n")
+    monkeypatch.setattr(tasks, "BUILD", build)
+    monkeypatch.setattr(tasks, "ensure_chromium", lambda: pytest.fail("went on to print"))
+    if case in UNFINISHED:
+        _write_info(build, **UNFINISHED[case][0])
+        words = UNFINISHED[case][1:]
+    else:
+        words = ("no build info", "did not record how it ended")
+    assert tasks.pdf([]) == 1
+    err = capfd.readouterr()
+    text = err.out + err.err
+    assert "pdf: not printed" in text and all(w in text for w in words), text
+
+
+def test_build_writes_its_build_info_at_the_end_with_status_and_input_keys(mini):
+    from trailblazer.publish.buildinfo import read_info
+
+    break_notebook(mini["notebooks"] / "01_cpmax.ipynb")
+    result = build_mini(mini, "--no-book")
+    assert result.returncode == 1
+    info = read_info(mini["build"])
+    assert info["status"] == "failed" and info["success"] is False
+    assert info["failed"] == ["01_cpmax.ipynb"] and info["finished"]
+    assert info["pid"] != os.getpid() and "build" in info["command"]
+    record = stamps.read_stamp(mini["build"] / "notebooks" / "04_table1.ipynb")
+    assert info["notebooks"] == {"04_table1.ipynb": record["inputs"]}
