@@ -193,7 +193,7 @@ def changed_entries(manifest: dict, root: Path) -> list[str]:
 class FileRecorder:
     """Records the files opened for reading under ``roots`` while active (audit hook).
 
-    Use as a context manager; :attr:`files` holds the resolved paths, :attr:`folders` the
+    Use as a context manager; ``files`` holds the resolved paths, ``folders`` the
     folders listed (``os.scandir``/``os.listdir``). Audit hooks cannot be removed: one hook
     per process forwards events to the recorders active at the time, and costs a list
     check when none is.
