@@ -324,3 +324,28 @@ def test_checker_reports_a_search_that_finds_nothing(chromium, tmp_path, monkeyp
     monkeypatch.setattr(tb, "PAGE_TIMEOUT_S", 2.0)
     problems, _ = tb.check_book(site, [], search_term=SEARCH_TERM, browser=chromium)
     assert problems and problems[0].startswith("search: no results for 'Newtonian'")
+
+
+def test_first_page_shows_the_scorecards_headline(built_book, chromium):
+    # The book opens on the answer: the headline by kind, numeric agreements first, with the
+    # numbers of this build's scorecard.json, and the at-a-glance table.
+    import json
+
+    card = json.loads((built_book / "results" / "scorecard.json").read_text())
+    head = card["headline"]
+    numeric = head["by_kind"]["numeric"]
+    context = chromium.new_context(viewport={"width": 1280, "height": 900})
+    try:
+        with tb.StaticServer(built_book / "html") as server:
+            page = context.new_page()
+            page.goto(server.url("intro.html"), wait_until="load", timeout=tb.timeout_ms())
+            text = " ".join(page.locator("main, body").first.inner_text().split())
+    finally:
+        context.close()
+    first = head["text"].partition("; ")[0]
+    assert " ".join(first.split()) in text
+    assert text.index(f"{numeric['reproduced']} of {numeric['checkable']} numeric agreements") \
+        < text.index(f"({head['reproduced']} of {head['checkable']} checkable claims)")
+    for row in ("numeric agreements", "checks of our own inputs (not counted)",
+                "cannot be checked (lost figures)"):
+        assert row in text
