@@ -32,3 +32,14 @@ def test_a_file_without_title_is_rejected(tmp_path):
     bad.write_text("- a list\n")
     with pytest.raises(ValueError, match="YAML mapping"):
         citation.read_citation(bad)
+
+
+def test_repo_root_outside_the_checkout_is_the_packages_repository(tmp_path):
+    # a build directory outside the repository (the tests' fast build) still finds
+    # CITATION.cff: repo_root falls back to the checkout that holds the package
+    from conftest import ROOT
+
+    from trailblazer.publish.export import repo_root
+
+    assert repo_root(tmp_path) == ROOT
+    assert (repo_root(tmp_path) / "CITATION.cff").is_file()

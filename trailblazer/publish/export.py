@@ -50,7 +50,7 @@ def repo_root(start: Path | None = None) -> Path:
     for candidate in (here, *here.parents):
         if (candidate / "pyproject.toml").is_file() and (candidate / "trailblazer").is_dir():
             return candidate
-    package_parent = Path(__file__).resolve().parent.parent
+    package_parent = Path(__file__).resolve().parents[2]   # trailblazer/publish/export.py
     if (package_parent / "pyproject.toml").is_file():
         return package_parent
     return here
