@@ -54,6 +54,9 @@ sphinx:
     # "Attributes" as fields (no second description of a dataclass field). Every reference
     # to a trailblazer name must resolve; other class names in types are not checked.
     autodoc_typehints: "none"
+    # defaults as written in the source (PACKAGE_DIR), never their value on the building
+    # machine (a path of the checkout)
+    autodoc_preserve_defaults: true
     autodoc_member_order: "bysource"
     napoleon_numpy_docstring: true
     napoleon_google_docstring: false

@@ -234,14 +234,17 @@ EXPECTED = {
             "convergence.max_rel_error_figure_mesh": (
                 1 - 72 / (2 * math.pi) * math.sin(2 * math.pi / 72), 1e-6,
                 "base-disk area deficit of a 72-gon inscribed in the base circle (CA at 180 deg)"),
-            # The panel method's own onset, extrapolated to zero facet size, must land on the
-            # straight free-stream ray from the shoulder to the lip. First-order Richardson from
-            # the fast build's 48x24 and 96x48 meshes is good to about 0.3 deg (the full build's
-            # finer pair to 0.03 deg, tests/test_panel.py).
+            # The centroid rule's onset, extrapolated to zero facet size, must land on the
+            # straight free-stream ray from the shoulder to the lip. On the 0.278 D skirt of the
+            # primary reading the fast build's 48x24 and 96x48 meshes are not yet in the
+            # first-order range: first-order Richardson lands 0.89 and 0.49 deg off (the full
+            # build's 144x72 / 192x96 pair 0.36 and 0.08 deg; it was 0.3 with the 0.524 D skirt
+            # of the cone reading), so 1 deg; the fraction rule the figures use gives the ray
+            # itself on every mesh (tests/test_panel.py).
             "model1.panel.antenna_onset_alpha_deg_extrapolated": (
-                lip_shadow_boundary_deg(), 0.3, "free-stream ray past the shoulder to the lip"),
+                lip_shadow_boundary_deg(), 1.0, "free-stream ray past the shoulder to the lip"),
             "model2.panel.antenna_onset_alpha_deg_extrapolated": (
-                lip_shadow_boundary_deg(), 0.3, "same, model 2"),
+                lip_shadow_boundary_deg(), 1.0, "same, model 2"),
         },
     },
     "08_motion_fig09_11": {

@@ -59,6 +59,8 @@ __all__ = ["BuildError", "BuildInterrupted", "KERNEL_ENV", "NotebookRun", "execu
 
 PACKAGE_DIR = Path(trailblazer.__file__).resolve().parent
 #: The repository: recorded modules and data files are kept relative to it.
+#:
+#: :meta hide-value:
 ROOT = PACKAGE_DIR.parent
 #: Environment every notebook kernel gets: BLAS (OpenBLAS, MKL or an OpenMP build) on one
 #: thread. The panel method's sums are BLAS matrix-vector products whose last bits depend on
