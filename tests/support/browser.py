@@ -121,6 +121,11 @@ def timeout_ms(seconds: float | None = None) -> float:
 
 #: Text that must not appear in a page: paths of the machine that built it (the temporary
 #: directory, the home directory and the checkout), found at import, not typed in.
+#: Pages of the API reference (``book/api/``): autodoc shows each module constant's Python
+#: value and each signature's defaults, which the dump rules would take for pandas or Python
+#: dumps; every other rule applies to them.
+API_PREFIX = "api/"
+
 MACHINE_PATHS = tuple(dict.fromkeys(
     str(p).rstrip("/") + "/" for p in (Path(tempfile.gettempdir()), Path.home(), repo_root())))
 
@@ -522,8 +527,9 @@ def check_page(page, url: str, name: str, *, expected_images: int | None = None,
     problems.extend(text_problems(page.evaluate(_VISIBLE_PROSE)))
     problems.extend(width_problems(page.evaluate(_WIDTHS)))
     measures = page.evaluate(_MEASURES)
-    problems.extend(dump_problems(page.evaluate(_VISIBLE_PROSE) + "\n" + measures["outputs"],
-                                  measures["dataframes"]))
+    if not name.startswith(API_PREFIX):   # API pages show Python values and signatures
+        problems.extend(dump_problems(page.evaluate(_VISIBLE_PROSE) + "\n"
+                                      + measures["outputs"], measures["dataframes"]))
     problems.extend(figure_problems(measures["figures"]))
     main_images = page.locator(_MAIN_IMAGES).count()
     if expected_images is not None and main_images != expected_images:
