@@ -2,42 +2,39 @@
 
 The scorecard reads the notebooks' results (Figs. 5-8, the motion study of notebook 08, the
 test conditions); the reconstruction study (notebook 11) recomputes every statement it knows
-at the register's primary reading. Where both use the same code path the two must agree to
-1e-9 relative; the motion statements are flown by the study's fixed-step batch integrator and
-by the adaptive engine in notebook 08, so they agree within the batch integrator's stated
-agreement with the engine (:data:`MOTION_RTOL`).
+at the register's primary reading. It flies its primary runs with the adaptive engine at
+notebook 08's settings (:mod:`trailblazer.note.study.engine_task`), from the register point
+through its own input path (:func:`trailblazer.note.study.trajectories.simulation`); so every
+claim, motion ones included, must agree to 1e-9 relative. The batch integrator's own numbers
+at the primary point are held to its measured agreement with the engine.
 """
 
+import dataclasses
 import json
 import math
 
 import pytest
 
+from trailblazer.note import reentry
+from trailblazer.note.conditions import cn_slope_factor
+from trailblazer.note.study import afterbody, trajectories
+from trailblazer.note.study.register import primary_point, reading_value
 from trailblazer.note.study.statements import STATEMENTS
 
-#: Same code path (afterbody numbers, inputs of the point): agreement to rounding.
+#: One code path (the engine's primary runs, the afterbody numbers, the point's inputs).
 SAME_PATH_RTOL = 1e-9
-#: The goal for the motion statements: batch integrator against the adaptive engine.
-MOTION_RTOL = 1e-4
-#: Motion statements that do not meet the goal, held to the agreement measured on this
-#: session's builds (relative; full build / fast build): C66 3.5e-5 / 1.8e-3, C67 1.6e-4 /
-#: 4.6e-3, C68 7.3e-3 / 4.3e-2, C69 1.2e-2 / 9.6e-2, C70 5.9e-3 / 4.7e-3, C72 1.1e-4 /
-#: 7.6e-5, C73 3.6e-4 / 3.5e-4, C09 9.7e-5 / 1.1e-4, C10 5.0e-4 / 4.7e-4, C11 2.9e-4 /
-#: 2.8e-4, C64 3e-6 / 1.6e-4. The tests run on the fast build, whose study steps 8 ms (4 ms
-#: in the full build) against the engine's rtol 1e-6 (1e-8). The batch integrator (fixed-step
-#: RK4 in non-rolling axes) finds its envelope turning points by a parabola through its step
-#: samples, the engine (DOP853) on its dense solution; the minimum side and the necks are
-#: ill-conditioned (a flat minimum of the envelope width over altitude: 1e-4 deg of width
-#: moves the neck by hundreds of feet); the crossings and the largest q read the batch's
-#: step records. Not done: dense output in the batch integrator.
-MEASURED_RTOL = {"C66": 3e-3, "C67": 1e-2, "C68": 6e-2, "C69": 0.15, "C70": 1e-2,
-                 "C72": 1e-3, "C73": 1e-3, "C09": 2e-4, "C10": 2e-3, "C11": 1e-3,
-                 "C64": 5e-4}
-#: Statements the batch integrator leaves undefined where the engine gives a value.
-UNDEFINED_IN_THE_STUDY = {
-    "C71": "model 2's damped envelope: the engine (dense turning points) finds the width reopen "
-           "near 40 700 ft, the batch integrator's step-sampled envelope never reopens",
-}
+#: The batch integrator (fixed-step RK4 in non-rolling axes, turning points by a parabola
+#: through its step samples) against the adaptive engine at the primary point, relative, as
+#: measured on this session's fast build (8 ms steps against rtol 1e-6; the full build's 4 ms
+#: against 1e-8 agree better): C66 1.8e-3, C67 4.6e-3, C68 4.3e-2, C69 9.6e-2, C70 4.7e-3,
+#: C72 7.6e-5, C73 3.5e-4, C09 1.1e-4, C10 4.7e-4, C11 2.8e-4, C64 1.6e-4. The minimum side
+#: and the necks are ill-conditioned: a flat minimum of the envelope width over altitude,
+#: where 1e-4 deg of width moves the neck by hundreds of feet.
+BATCH_RTOL = {"C66": 3e-3, "C67": 1e-2, "C68": 6e-2, "C69": 0.15, "C70": 1e-2,
+              "C72": 1e-3, "C73": 1e-3, "C09": 2e-4, "C10": 2e-3, "C11": 1e-3,
+              "C64": 5e-4}
+#: Goal for the others.
+BATCH_GOAL_RTOL = 1e-4
 #: Absolute floor for values that are zero at the primary (e.g. a difference of 0 deg).
 ABS_FLOOR = {"deg": 1e-4, "ft": 1.0}
 
@@ -64,16 +61,51 @@ def test_scorecard_value_equals_the_study_value_at_the_primary_point(both, state
     readings = entry["readings"]
     if "primary" not in readings:
         assert "primary" in entry.get("undefined_readings", []), entry
-        if statement.claim_id in UNDEFINED_IN_THE_STUDY:
-            pytest.xfail(UNDEFINED_IN_THE_STUDY[statement.claim_id])
         assert row["ours"] is None or (isinstance(row["ours"], float)
                                        and not math.isfinite(row["ours"])), row["ours"]
         return
     ours, study = row["ours"], readings["primary"]
     assert isinstance(ours, (int, float)) and not isinstance(ours, bool), (ours, study)
-    rtol = (MEASURED_RTOL.get(statement.claim_id, MOTION_RTOL) if statement.group == "motion"
-            else SAME_PATH_RTOL)
-    floor = ABS_FLOOR.get(statement.unit, 0.0) if statement.group == "motion" else 0.0
-    assert study == pytest.approx(ours, rel=rtol, abs=floor), (
+    assert study == pytest.approx(ours, rel=SAME_PATH_RTOL), (
         f"{statement.claim_id} ({statement.description}): scorecard {ours!r}, study at its "
         f"primary point {study!r}")
+
+
+def test_the_batch_integrator_at_the_primary_point_agrees_with_the_engine(fast_build):
+    """The study keeps the batch integrator's numbers at the primary point beside the
+    engine's: they agree within the integrator's measured agreement (:data:`BATCH_RTOL`)."""
+    study = json.loads((fast_build / "results" / "11_reconstruction.json").read_text())
+    engine = study["engine_primary"]
+    assert engine["rtol"] == reentry.engine_settings(fast=True)[0]
+    assert engine["runs_replaced"] >= len(trajectories.RUNS)
+    checked = 0
+    for s in STATEMENTS:
+        if s.group != "motion" or s.claim_id is None:
+            continue
+        batch = engine["batch_at_primary"][s.key]
+        ours = study["sensitivity"][s.claim_id]["readings"].get("primary")
+        if batch is None or ours is None:   # e.g. a neck the batch's envelope never shows
+            continue
+        rtol = BATCH_RTOL.get(s.claim_id, BATCH_GOAL_RTOL)
+        assert batch == pytest.approx(ours, rel=rtol, abs=ABS_FLOOR.get(s.unit, 0.0)), (
+            s.claim_id, batch, ours)
+        checked += 1
+    assert checked >= 15
+
+
+@pytest.mark.parametrize("model", reentry.MODELS)
+@pytest.mark.parametrize("damped", [True, False])
+def test_the_study_builds_notebook_08s_engine_inputs_from_the_primary_point(model, damped):
+    """The study's input path (register point -> :func:`trajectories.simulation`) and
+    notebook 08's (Table I, the primary antenna, the note's CN reduction) build the same
+    engine run, field by field (the run's name aside)."""
+    point = primary_point()
+    theory = afterbody.motion_table(model, point["boundary_reading"],
+                                    reading_value("lip_radius", point["lip_radius"]))
+    inputs = reentry.table1_inputs(model)
+    aero = reentry.motion_aero(inputs, reentry.line_aero_table(theory, cn_slope_factor(model)),
+                               theory["base_diameter_ft"], cmq_per_rad=None if damped else 0.0)
+    rtol, floor = reentry.engine_settings()
+    ours = reentry.reentry_simulation(inputs, aero, altitude_floor_ft=floor, rtol=rtol)
+    study = trajectories.simulation(point, model, damped, floor_ft=floor, rtol=rtol)
+    assert dataclasses.replace(study, name=ours.name) == ours

@@ -10,7 +10,8 @@ from trailblazer.note.study.register import primary_point
 from trailblazer.note.study.runner import StudySettings, evaluate_points
 
 # short runs (250 000 -> 200 000 ft), tiny batches and a coarse afterbody mesh: seconds
-SETTINGS = dict(floor_ft=200000.0, step_s=0.004, batch_size=2, afterbody_mesh=(24, 12))
+SETTINGS = dict(floor_ft=200000.0, step_s=0.004, batch_size=2, afterbody_mesh=(24, 12),
+                engine_rtol=1e-6, engine_floor_ft=200000.0)
 
 
 def _points():

@@ -58,6 +58,8 @@ __all__ = [
     "reentry_simulation",
     "precession_cone",
     "run_case",
+    "fly",
+    "engine_settings",
     "scenario_toml",
     "scenario_files",
     "with_initial_state",
@@ -73,6 +75,15 @@ MODELS = ("model1", "model2")
 #: keeps the runs on the note's Fig. 11 axis (0-240 000 ft). Set to 0 after the engine fix.
 GROUND_FLOOR_FT = 10.0
 CONFIGURATION_OF_MODEL = {"model1": "nozzle_antenna", "model2": "nozzle"}   # p. 9, Fig. 10
+#: The fast build's engine runs stop here, ft: below every altitude a claim reads.
+FAST_FLOOR_FT = 40000.0
+
+
+def engine_settings(fast: bool = False) -> tuple[float, float]:
+    """``(rtol, floor_ft)`` of the build's main engine runs (notebook 08, and the study's
+    primary runs that must repeat them): 1e-8 to the ground, or in the fast build 1e-6 to
+    :data:`FAST_FLOOR_FT`."""
+    return (1e-6, FAST_FLOOR_FT) if fast else (1e-8, GROUND_FLOOR_FT)
 
 
 @dataclass(frozen=True)
@@ -314,6 +325,17 @@ def run_case(model: str, theory: dict, *, cn_factor: float | None = None,
     sim = reentry_simulation(inputs, aero, altitude_floor_ft=altitude_floor_ft, rtol=rtol,
                              output_step_s=output_step_s,
                              yawing_velocity_rad_s=yawing_velocity_rad_s)
+    return fly(sim, dense=dense)
+
+
+def fly(sim: Simulation, *, dense: bool = False):
+    """Fly ``sim`` with the adaptive engine; return its NESC-named time history (DataFrame).
+
+    With ``dense``, ``history.attrs["envelope"]`` holds the total-yaw envelope from the
+    integrator's continuous solution (:func:`trailblazer.motion.envelope.dense_envelope`).
+    The reconstruction study flies its primary runs through here too
+    (:mod:`trailblazer.note.study.engine_task`), so both give the same numbers.
+    """
     result = simulate(sim, dense=dense)
     history = time_history(result)
     if dense:

@@ -21,6 +21,7 @@ from trailblazer.note.study.batch import run_batch
 from trailblazer.note.study.register import geometry_label, parameters
 from trailblazer.note.study.runner import (
     StudySettings,
+    evaluate_engine_runs,
     evaluate_points,
     onset_thresholds_deg,
     study_version,
@@ -205,6 +206,10 @@ def _run_study(n_runs, workers, scheduler, seed, settings, progress, morris, sob
     full = phase1 + phase2
     merged = {"runs": eval1["runs"] + eval2["runs"],
               "afterbody": eval1["afterbody"] + eval2["afterbody"]}
+    engine = None
+    if settings.engine_rtol is not None:
+        engine = _engine_primary(full, merged, eval1["run_keys"] + eval2["run_keys"],
+                                 settings, workers, scheduler, progress)
     table = analysis.statement_values(full, merged)
     sobol_result = analysis.sobol_indices(full, table, sobol_names, seed) if sobol_names else {}
     distinct = {k for keys in eval1["run_keys"] + eval2["run_keys"] for k in keys.values()}
@@ -221,7 +226,9 @@ def _run_study(n_runs, workers, scheduler, seed, settings, progress, morris, sob
                      "slow_below_ft": settings.slow_below_ft,
                      "slow_step_s": settings.slow_step_s,
                      "batch_size": settings.batch_size, "seed": seed, "n_runs_budget": n_runs,
-                     "afterbody_mesh": list(settings.afterbody_mesh)},
+                     "afterbody_mesh": list(settings.afterbody_mesh),
+                     "engine_rtol": settings.engine_rtol,
+                     "engine_floor_ft": settings.engine_floor_ft},
         "budget": budget,
         "design": [{"stage": d.stage, "label": d.label, "point": d.point} for d in full],
         "values": {k: t["values"] for k, t in table.items()},
@@ -236,7 +243,7 @@ def _run_study(n_runs, workers, scheduler, seed, settings, progress, morris, sob
                              f"{len(design.GENERATORS[len(factorial_names)])}) fractional "
                              f"factorial") if factorial_names else "",
         "sobol_parameters": sobol_names,
-        "sobol": sobol_result, "feasible": feasible,
+        "sobol": sobol_result, "feasible": feasible, "engine_primary": engine,
         "summary": analysis.claim_summary(full, table),
         "geometry": geometry,
         "counts": {"points": len(full), "runs_in_design": len(full) * len(RUNS),
@@ -244,6 +251,34 @@ def _run_study(n_runs, workers, scheduler, seed, settings, progress, morris, sob
                    "runs_computed": eval1["n_computed"] + eval2["n_computed"]},
         "seconds": time.perf_counter() - start,
     })
+
+
+def _engine_primary(full, merged, run_keys, settings, workers, scheduler, progress) -> dict:
+    """Fly the primary point's runs with the adaptive engine and put its outputs in place of
+    the batch integrator's, in ``merged``, for every point that shares one of those runs.
+
+    The design choices of phase 2 (the tornado, the factorial levels) were made on the batch
+    numbers alone, so every change they compare comes from one integrator. Returns what the
+    study stores: the engine's settings and, per statement, the batch integrator's value at
+    the primary point (its difference from the engine's is the integrator's part of any
+    reading's change from the primary).
+    """
+    primary = next(i for i, d in enumerate(full) if d.stage == "primary")
+    batch_table = analysis.statement_values([full[primary]],
+                                            {"runs": [dict(merged["runs"][primary])],
+                                             "afterbody": [merged["afterbody"][primary]]})
+    runs = evaluate_engine_runs(full[primary].point, settings, workers=workers,
+                                scheduler=scheduler, progress=progress)
+    shared = 0
+    for i, keys in enumerate(run_keys):
+        for run, key in keys.items():
+            if key == run_keys[primary][run]:
+                merged["runs"][i][run] = runs[run]
+                shared += 1
+    return {"rtol": settings.engine_rtol, "floor_ft": settings.engine_floor_ft,
+            "runs_replaced": shared,
+            "batch_at_primary": {s.key: float(batch_table[s.key]["values"][0])
+                                 for s in analysis.STATEMENTS if s.group == "motion"}}
 
 
 def point_of_label(result: dict, label: str) -> dict:

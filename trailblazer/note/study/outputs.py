@@ -33,6 +33,7 @@ RUN_OUTPUTS = {
     "max_q_altitude_ft": "altitude of the largest dynamic pressure, ft",
     "neck_altitude_ft": "altitude of the envelope neck (width minimum that reopens), ft",
     "neck_width_deg": "envelope width at the neck, deg",
+    "narrowest_altitude_ft": "altitude where the envelope width is smallest over the run, ft",
     "neck_minus_max_q_altitude_ft": "neck altitude minus the altitude of maximum q, ft",
     "speed_ft_s_100kft": "speed at 100 000 ft, ft/s",
     "mach_100kft": "Mach number at 100 000 ft",
@@ -78,6 +79,7 @@ def run_outputs(record: TrajectoryRecord, thresholds_deg=()) -> dict:
         "max_q_lbf_ft2": float(q[i_q]) if q.size else math.nan,
         "max_q_altitude_ft": float(h[i_q]) if q.size else math.nan,
         "neck_altitude_ft": neck_h, "neck_width_deg": _nan(neck["neck_width_deg"]),
+        "narrowest_altitude_ft": _nan(neck["narrowest_altitude_ft"]),
         "neck_minus_max_q_altitude_ft": neck_h - float(h[i_q]) if q.size else math.nan,
         "speed_ft_s_100kft": (float(np.interp(altitude_100, h_up, c["speed_ft_s"][::-1]))
                               if reached else math.nan),
@@ -96,6 +98,7 @@ def run_outputs(record: TrajectoryRecord, thresholds_deg=()) -> dict:
         out[f"exposure_altitude_ft.{float(angle):g}"] = record.exposure_altitude_ft.get(
             float(angle), math.nan)
     if record.status != "ground":   # the run stopped early: no neck can be judged
-        for key in ("neck_altitude_ft", "neck_width_deg", "neck_minus_max_q_altitude_ft"):
+        for key in ("neck_altitude_ft", "neck_width_deg", "narrowest_altitude_ft",
+                    "neck_minus_max_q_altitude_ft"):
             out[key] = math.nan
     return out

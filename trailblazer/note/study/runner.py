@@ -49,23 +49,26 @@ from pathlib import Path
 
 import numpy as np
 
-from trailblazer.note import data
+from trailblazer.note import data, reentry
 from trailblazer.note.study import afterbody, trajectories
 from trailblazer.note.study.afterbody_task import afterbody_task
 from trailblazer.note.study.batch import DEFAULT_STEP_S, SLOW_BELOW_FT, SLOW_STEP_S
+from trailblazer.note.study.engine_task import engine_task
 from trailblazer.note.study.motion_task import motion_task
-from trailblazer.note.study.register import reading_value
+from trailblazer.note.study.register import reading_value, validate_point
 from trailblazer.publish import lifetime, provenance
 from trailblazer.validate import check_greater
 
 __all__ = ["SCHEDULER_ENV", "MAX_BATCH", "CacheWarning", "StudySettings", "evaluate_points",
-           "onset_thresholds_deg", "run_key", "task_provenance", "study_version"]
+           "evaluate_engine_runs", "onset_thresholds_deg", "run_key", "task_provenance",
+           "study_version"]
 
 #: Environment variable with a Dask scheduler address (``tcp://host:8786``).
 SCHEDULER_ENV = "TRAILBLAZER_DASK_SCHEDULER"
 #: The modules whose import closures make the two kinds of cached task.
 TASK_MODULES = {"motion": "trailblazer.note.study.motion_task",
-                "afterbody": "trailblazer.note.study.afterbody_task"}
+                "afterbody": "trailblazer.note.study.afterbody_task",
+                "engine": "trailblazer.note.study.engine_task"}
 #: Largest automatic batch: one NumPy call costs about as much for 256 runs as for 64.
 MAX_BATCH = 512
 
@@ -91,6 +94,13 @@ class StudySettings:
         Where finished batches are kept (None: no cache).
     afterbody_mesh : tuple of int
         Panel mesh of the afterbody numbers.
+    engine_rtol : float or None
+        The primary point's runs are flown again by the adaptive engine at this relative
+        tolerance (:func:`evaluate_engine_runs`), as notebook 08 flies them; None: the batch
+        integrator's numbers stand for the primary point too.
+    engine_floor_ft : float
+        Altitude at which those engine runs end, ft
+        (:func:`trailblazer.note.reentry.engine_settings`).
     """
 
     step_s: float = DEFAULT_STEP_S
@@ -100,6 +110,8 @@ class StudySettings:
     batch_size: int | None = None
     cache_dir: Path | None = None
     afterbody_mesh: tuple = afterbody.AFTERBODY_MESH
+    engine_rtol: float | None = reentry.engine_settings()[0]
+    engine_floor_ft: float = reentry.engine_settings()[1]
 
 
 def onset_thresholds_deg() -> tuple:
@@ -170,6 +182,8 @@ def _run_task(task):
     with provenance.FileRecorder([data_dir]) as recorder:
         if task[0] == "motion":
             result = motion_task(*task[1:])
+        elif task[0] == "engine":
+            result = engine_task(*task[1:])
         else:
             result = afterbody_task(*task[1:])
     read = sorted(p.relative_to(data_dir.resolve()).as_posix() for p in recorder.files)
@@ -322,6 +336,54 @@ def evaluate_points(points, settings: StudySettings | None = None, *, workers: i
     return {"runs": runs, "afterbody": after, "n_runs": len(cases), "n_computed": n_computed,
             "n_afterbody_computed": len(geometry_keys),
             "run_keys": keys_of_point, "outputs": {k: outputs[k] for k in cases}}
+
+
+def evaluate_engine_runs(point: dict, settings: StudySettings, *, workers: int = 1,
+                         scheduler: str | None = None, progress: bool = True) -> dict:
+    """Fly the runs of ``point`` with the adaptive engine (:mod:`.engine_task`), cached.
+
+    Parameters
+    ----------
+    point : dict
+        A register point (the study passes its primary point).
+    settings : StudySettings
+        ``engine_rtol`` and ``engine_floor_ft`` set the runs; ``cache_dir`` where they are
+        kept (kind ``engine``, keyed as the other entries: inputs, sources and data).
+    workers, scheduler, progress
+        As :func:`evaluate_points`.
+
+    Returns
+    -------
+    dict
+        ``{(model, damped): outputs}`` with the keys of
+        :data:`~trailblazer.note.study.outputs.RUN_OUTPUTS`.
+    """
+    if settings.engine_rtol is None:
+        raise ValueError("settings.engine_rtol is None: no engine runs are asked for")
+    rtol = float(check_greater("engine_rtol", settings.engine_rtol, 0.0))
+    if scheduler is None:
+        scheduler = os.environ.get(SCHEDULER_ENV) or None
+    point = validate_point(point)
+    thresholds = onset_thresholds_deg()
+    cache = _Cache(settings.cache_dir)
+    out, tasks, keys = {}, [], []
+    for run in trajectories.RUNS:
+        key = provenance.manifest_digest(point, list(run), rtol, settings.engine_floor_ft,
+                                         list(thresholds))
+        hit = cache.get("engine", key)
+        if hit is not None:
+            out[run] = hit
+        else:
+            tasks.append(("engine", dict(point), *run, rtol, settings.engine_floor_ft,
+                          thresholds))
+            keys.append((run, key))
+    done = _execute(tasks, [1] * len(tasks), min(workers, len(tasks)), scheduler, progress,
+                    "engine runs") if tasks else ()
+    for i, (result, read) in done:
+        run, key = keys[i]
+        out[run] = result
+        cache.put("engine", key, result, read)
+    return {run: out[run] for run in trajectories.RUNS}
 
 
 class _Cache:

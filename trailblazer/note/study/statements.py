@@ -56,8 +56,11 @@ STATEMENTS = (
               "ft", (_run("model1", True, "neck_minus_max_q_altitude_ft"),)),
     Statement("m1_undamped_neck", "C70", "model 1 undamped: neck (width) minus max-q "
               "altitude", "ft", (_run("model1", False, "neck_minus_max_q_altitude_ft"),)),
-    Statement("m2_damped_neck", "C71", "model 2 damped: neck (width) minus max-q altitude",
-              "ft", (_run("model2", True, "neck_minus_max_q_altitude_ft"),)),
+    # the register reads model 2's neck as where the width is narrowest (it never reopens
+    # by the neck rule in our runs): the same quantity here
+    Statement("m2_damped_neck", "C71", "model 2 damped: narrowest envelope width minus "
+              "max-q altitude", "ft", (_run("model2", True, "narrowest_altitude_ft"),
+                                       _run("model2", True, "max_q_altitude_ft"))),
     Statement("m1_damped_max_alpha", "C62", "model 1 damped: largest total angle (note: "
               "never above the physical boundary angle)", "deg",
               (_run("model1", True, "max_total_alpha_deg"),)),

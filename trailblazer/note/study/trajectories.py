@@ -35,7 +35,7 @@ from trailblazer.note.conditions import cn_slope_below_theory, medium
 from trailblazer.note.study import afterbody
 from trailblazer.note.study.batch import BatchCase, case_from_simulation
 from trailblazer.note.study.register import fact, reading_value, validate_point
-from trailblazer.units import FT, IN
+from trailblazer.units import FT
 from trailblazer.validate import check_choice
 
 __all__ = ["RUNS", "cn_factor", "line_table", "run_inputs", "simulation", "batch_case",
@@ -99,13 +99,22 @@ def run_inputs(point: dict, model: str):
     return inputs
 
 
-def simulation(point: dict, model: str, damped: bool, *, floor_ft: float = 0.0) -> Simulation:
-    """The engine :class:`Simulation` of one run of ``point`` (to ``floor_ft``)."""
+def simulation(point: dict, model: str, damped: bool, *, floor_ft: float = 0.0,
+               rtol: float = 1e-8, mach_rows: bool = False) -> Simulation:
+    """The engine :class:`Simulation` of one run of ``point`` (to ``floor_ft``; the adaptive
+    integrator's relative tolerance ``rtol``, which the batch integrator ignores).
+
+    The table has two Mach rows (air tunnel, Fig. 10 label) when they differ or when
+    ``mach_rows`` is set (a batch needs one grid for all its cases); otherwise one row, the
+    engine's one-dimensional table, which is how notebook 08 flies the note's runs.
+    """
     point = validate_point(point)
     check_choice("model", model, reentry.MODELS)
     inputs = run_inputs(point, model)
     table = line_table(point, model)
-    diameter_ft = reading_value("base_diameter", point["base_diameter"]) * IN / FT
+    if not mach_rows:
+        table = _one_row_if_equal(table)
+    diameter_ft = _base_diameter_ft(point)
     area_ft2 = (inputs.reference_area_ft2 if point["reference_area"] == "table1"
                 else math.pi * diameter_ft ** 2 / 4.0)
     length_ft = (inputs.reference_length_ft if point["damping_length"] == "table1"
@@ -113,28 +122,43 @@ def simulation(point: dict, model: str, damped: bool, *, floor_ft: float = 0.0) 
     arm_ft = diameter_ft if point["arm_length"] == "base_diameter" else inputs.reference_length_ft
     cmq_factor = reading_value("cmq_rate", point["cmq_rate"]) / reading_value("cmq_rate", "half")
     cmq = inputs.cmq_per_rad * cmq_factor if damped else 0.0
+    rows = (lambda key: tuple(map(tuple, table[key]))) if table["mach"] else (
+        lambda key: tuple(table[key]))
     aero = AxisymmetricTableAero(
-        alpha_deg=tuple(table["alpha_deg"]), ca=tuple(map(tuple, table["CA"])),
-        cn=tuple(map(tuple, table["CN"])),
-        xcp_over_diameter=tuple(map(tuple, table["xcp_over_diameter"])),
+        alpha_deg=tuple(table["alpha_deg"]), ca=rows("CA"), cn=rows("CN"),
+        xcp_over_diameter=rows("xcp_over_diameter"),
         xcg_over_diameter=inputs.cg_body_diameters, diameter_m=arm_ft * FT,
         reference_area_m2=area_ft2 * FT * FT, reference_length_m=length_ft * FT,
-        cmq_per_rad=cmq, mach=tuple(table["mach"]))
-    sim = reentry.reentry_simulation(inputs, aero, altitude_floor_ft=max(floor_ft, 0.0),
-                                     atmosphere=atmosphere(point["atmosphere"]),
-                                     name=f"{model} {'damped' if damped else 'undamped'}")
-    return sim
+        cmq_per_rad=cmq, mach=tuple(table["mach"]) or None)
+    return reentry.reentry_simulation(inputs, aero, altitude_floor_ft=max(floor_ft, 0.0),
+                                      atmosphere=atmosphere(point["atmosphere"]), rtol=rtol,
+                                      name=f"{model} {'damped' if damped else 'undamped'}")
+
+
+def _base_diameter_ft(point: dict) -> float:
+    """The base diameter of the point's reading, ft (the register gives inches; 12 in/ft
+    exactly, so 19.5 in is 1.625 ft to the bit, as the geometry's own value)."""
+    return reading_value("base_diameter", point["base_diameter"]) / 12.0
+
+
+def _one_row_if_equal(table: dict) -> dict:
+    """``table`` with its two Mach rows folded into one when they are equal (no c.p. shift),
+    so that the run is the engine's one-dimensional table, as notebook 08 flies it."""
+    keys = ("CA", "CN", "xcp_over_diameter")
+    if all(np.array_equal(table[k][0], table[k][1]) for k in keys):
+        return {**table, **{k: table[k][0] for k in keys}, "mach": ()}
+    return table
 
 
 def batch_case(point: dict, model: str, damped: bool) -> BatchCase:
     """The :class:`~trailblazer.motion.batch.BatchCase` of one run of ``point``."""
-    return case_from_simulation(simulation(point, model, damped))
+    return case_from_simulation(simulation(point, model, damped, mach_rows=True))
 
 
 def point_outputs(point: dict) -> dict:
     """Inputs of ``point`` that statements check directly: ``{model: {base_area_ft2,
     weight_lb}}`` (base area of the base-diameter reading, Table I weight of the decode)."""
-    diameter_ft = reading_value("base_diameter", point["base_diameter"]) * IN / FT
+    diameter_ft = _base_diameter_ft(point)
     return {model: {"base_area_ft2": math.pi * diameter_ft ** 2 / 4.0,
                     "weight_lb": run_inputs(point, model).weight_lb}
             for model in reentry.MODELS}
