@@ -3,6 +3,7 @@
     python3 tasks.py book [--fast]   build the HTML book (build/html/index.html)
     python3 tasks.py test            lint, check the import layers and run every test (CI)
     python3 tasks.py test --fast     the same without the book builds, browser and long runs
+    python3 tasks.py test --busy N   the tests with N CPU-bound processes per core beside them
     python3 tasks.py pdf [--fast]    the whole book as one PDF (build/trailblazer.pdf)
     python3 tasks.py lab             JupyterLab on notebooks/, to run and change them live
 
@@ -144,6 +145,37 @@ def lab(argv: list[str]) -> int:
     return _run([*command, *argv], env=dict(os.environ, **KERNEL_ENV))
 
 
+#: A CPU-bound process that ends when its parent, whose PID it gets as its argument, ends
+#: (``--busy``; the PID comes from the parent, so a parent killed at once is still seen).
+SPINNER = ("import os, sys\nparent = int(sys.argv[1])\nwhile os.getppid() == parent:\n"
+           "    sum(i * i for i in range(200000))\n")
+
+
+def _busy_processes(argv: list[str]) -> tuple[list[str], list[subprocess.Popen]]:
+    """Strip ``--busy N`` from ``argv`` and start N CPU-bound processes per core.
+
+    The test suite must pass on a loaded machine: ``tasks.py test --busy 2`` runs it with two
+    spinning processes per core beside it, which end with it (they poll their parent). Page
+    loads of the browser test wait ``N + 1`` times longer (``TRAILBLAZER_TIMEOUT_SCALE``).
+    """
+    if "--busy" not in argv:
+        return argv, []
+    i = argv.index("--busy")
+    try:
+        per_core = int(argv[i + 1])
+    except (IndexError, ValueError):
+        raise SystemExit("tasks.py test --busy N: N, the spinning processes per core, "
+                         "must be a whole number (e.g. --busy 2)") from None
+    if not 1 <= per_core <= 8:
+        raise SystemExit(f"tasks.py test --busy {per_core}: N must be 1 to 8")
+    n = per_core * (os.cpu_count() or 1)
+    print(f"+ {n} CPU-bound processes beside the tests ({per_core} per core)", flush=True)
+    os.environ.setdefault("TRAILBLAZER_TIMEOUT_SCALE", str(per_core + 1))
+    spinners = [subprocess.Popen([sys.executable, "-c", SPINNER, str(os.getpid())])
+                for _ in range(n)]
+    return argv[:i] + argv[i + 2:], spinners
+
+
 #: The tests of ``tasks.py test --fast`` (pytest markers registered in pyproject.toml).
 FAST_LANE = "not build and not browser and not slow"
 
@@ -167,14 +199,19 @@ def main(argv: list[str]) -> int:
     status = _run([str(VENV / "bin" / "lint-imports")])
     if status != 0:
         return status
-    rest = argv[1:]
-    if "--fast" in rest:
-        # the inner loop: no book build, no browser, no long integration (markers applied
-        # in tests/conftest.py); CI runs `tasks.py test` without it, i.e. every test
-        rest = [a for a in rest if a != "--fast"]
-        return _run([env_python, "-m", "pytest", "-q", "-ra", "-m", FAST_LANE, *rest])
-    ensure_chromium()
-    return _run([env_python, "-m", "pytest", "-q", "-ra", *rest])
+    rest, spinners = _busy_processes(argv[1:])
+    try:
+        if "--fast" in rest:
+            # the inner loop: no book build, no browser, no long integration (markers
+            # applied in tests/conftest.py); CI runs `tasks.py test` without it
+            rest = [a for a in rest if a != "--fast"]
+            return _run([env_python, "-m", "pytest", "-q", "-ra", "-m", FAST_LANE, *rest])
+        ensure_chromium()
+        return _run([env_python, "-m", "pytest", "-q", "-ra", *rest])
+    finally:
+        for p in spinners:
+            p.kill()
+            p.wait()
 
 
 if __name__ == "__main__":

@@ -190,3 +190,40 @@ def test_an_empty_worker_log_gets_the_builds_message(tmp_path):   # B20
     assert log.read_text() == "[trailblazer build] notebook 03: its worker ended; ENOSPC: ...\n"
     pipeline._note_in_empty_log(log, "another message")   # a log with content is kept
     assert "another" not in log.read_text()
+
+
+def test_busy_option_starts_two_spinners_per_core_that_end_with_their_parent():
+    """``tasks.py test --busy N`` loads the machine: N CPU-bound processes per core, which
+    end when the process that started them ends (even when it is killed)."""
+    import importlib.util
+    import os
+    import time
+
+    spec = importlib.util.spec_from_file_location("tasks_module", ROOT / "tasks.py")
+    tasks = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tasks)
+    parent = subprocess.Popen(
+        [sys.executable, "-c", "import os, subprocess, sys, time\n"
+         f"spinners = [subprocess.Popen([sys.executable, '-c', {tasks.SPINNER!r}, "
+         "str(os.getpid())]) for _ in range(2)]\n"
+         "print(' '.join(str(p.pid) for p in spinners), flush=True)\ntime.sleep(600)\n"],
+        stdout=subprocess.PIPE, text=True)
+    pids = [int(p) for p in parent.stdout.readline().split()]
+    assert len(pids) == 2
+    for pid in pids:
+        os.kill(pid, 0)   # running
+    parent.kill()
+    parent.wait()
+    deadline = time.monotonic() + 30.0
+    alive = pids
+    while alive and time.monotonic() < deadline:
+        time.sleep(0.2)
+        alive = [pid for pid in alive if os.path.exists(f"/proc/{pid}")
+                 and open(f"/proc/{pid}/stat").read().split()[2] != "Z"]
+    assert alive == [], f"spinners {alive} outlived their parent"
+    rest, spinners = tasks._busy_processes(["-k", "x"])
+    assert (rest, spinners) == (["-k", "x"], [])
+    with pytest.raises(SystemExit, match="must be 1 to 8"):
+        tasks._busy_processes(["--busy", "9"])
+    with pytest.raises(SystemExit, match="whole number"):
+        tasks._busy_processes(["--busy", "two"])
