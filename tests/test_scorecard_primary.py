@@ -52,7 +52,7 @@ def _cases():
             yield pytest.param(s, id=f"{s.claim_id}-{s.key}")
 
 
-@pytest.mark.parametrize("statement", _cases())
+@pytest.mark.parametrize("statement", list(_cases()))
 def test_scorecard_value_equals_the_study_value_at_the_primary_point(both, statement):
     rows, sensitivity = both
     row = rows[statement.claim_id]

@@ -161,8 +161,18 @@ def reading_words(parameter: str, reading) -> str:
         raise KeyError(f"reconstruction.csv: {parameter} has no reading {reading!r}")
     words = rows[0]["words"] or f"{parameter} = {reading}"
     if rows[0]["kind"] == "range" and float(reading) != rows[0]["value"]:
-        words = f"{parameter} = {float(reading):g} {rows[0]['unit']}"
+        argued = [r for r in register_rows() if r["parameter"] == parameter
+                  and r["value"] == float(reading) and r["words"]]
+        words = argued[0]["words"] if argued else (
+            f"{_parameter_words(parameter)} {float(reading):+g} {rows[0]['unit']}")
     return words
+
+
+def _parameter_words(parameter: str) -> str:
+    """``cn_deficit_offset.model1`` as ``cn deficit offset (model 1)``."""
+    name, _, model = parameter.partition(".")
+    model = f" (model {model.removeprefix('model')})" if model else ""
+    return name.replace("_", " ") + model
 
 
 def is_calibrated(parameter: str, reading) -> bool:
