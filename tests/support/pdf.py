@@ -10,6 +10,9 @@ MathJax done, no network activity), with limits scaled by ``TRAILBLAZER_TIMEOUT_
 (see ``support.browser.timeout_ms``). Nothing leaves the machine (the page's requests are checked as
 in the browser test). Prints the page count.
 
+The PDF is the book to read: its table of contents leaves out the part "API reference"
+(:data:`PDF_LEFT_OUT`, two hundred pages of signatures), which stays in the HTML book.
+
 Chromium's print was kept over Sphinx's LaTeX builder: the LaTeX build drops the pasted
 HTML tables (Table I, the assumptions) and the raw-HTML links, and needs a TeX installation
 of several hundred megabytes.
@@ -34,6 +37,8 @@ from support.browser import (  # noqa: E402  (the script sets its own import pat
 )
 
 ROOT = HERE.parent.parent
+#: Parts of the HTML book's table of contents the PDF leaves out, by caption.
+PDF_LEFT_OUT = ("API reference",)
 PRINT_CSS = ROOT / "book" / "_print" / "trailblazer-print.css"
 
 _READY = """
@@ -63,10 +68,11 @@ def build_single_html(build_dir: Path) -> Path:
     out = build_dir / "jb_single"
     if out.exists():
         shutil.rmtree(out)
+    toc = pdf_toc(src / "_toc.yml", build_dir / "pdf_toc.yml")
     command = [sys.executable, "-c", "import sys; from jupyter_book.cli.main import main;"
                " sys.argv[0] = 'jupyter-book'; sys.exit(main())", "build", str(src),
-               "--builder", "singlehtml", "--path-output", str(out), "-n", "--keep-going",
-               "--quiet"]
+               "--builder", "singlehtml", "--path-output", str(out), "--toc", str(toc),
+               "-n", "--keep-going", "--quiet"]
     result = subprocess.run(command, capture_output=True, text=True)
     (build_dir / "singlehtml.log").write_text(result.stdout + result.stderr)
     if result.returncode != 0:
@@ -78,6 +84,16 @@ def build_single_html(build_dir: Path) -> Path:
     root_doc = next(line.split(":", 1)[1].strip() for line in
                     (src / "_toc.yml").read_text().splitlines() if line.startswith("root:"))
     return html / f"{root_doc}.html"
+
+
+def pdf_toc(toc_path: Path, out_path: Path) -> Path:
+    """Write the book's table of contents without the :data:`PDF_LEFT_OUT` parts."""
+    import yaml
+
+    toc = yaml.safe_load(toc_path.read_text())
+    toc["parts"] = [p for p in toc.get("parts", []) if p.get("caption") not in PDF_LEFT_OUT]
+    out_path.write_text(yaml.safe_dump(toc, sort_keys=False))
+    return out_path
 
 
 def print_pdf(page_path: Path, pdf_path: Path) -> list[str]:
