@@ -373,3 +373,23 @@ def test_the_csv_can_go_to_standard_output(tmp_path):   # S76
                             text=True, timeout=300)
     assert result.returncode == 0, result.stderr
     assert result.stdout.startswith("time") and len(result.stdout.splitlines()) == 302
+
+
+def test_a_long_table_is_written_in_pieces_with_progress_and_the_same_bytes(tmp_path,
+                                                                             monkeypatch):
+    """A long time history (the review's 990 001 rows took a minute to write, silently) is
+    written piece by piece with a progress line each; the file is the one-piece file."""
+    import numpy as np
+    import pandas as pd
+
+    from trailblazer.motion import scenario
+
+    table = pd.DataFrame({"time": np.linspace(0.0, 1.0, 2501),
+                          "altitudeMsl_ft": np.linspace(3e4, 2.9e4, 2501) / 3.0})
+    scenario.write_time_history(table, tmp_path / "one.csv")
+    monkeypatch.setattr(scenario, "WRITE_CHUNK_ROWS", 1000)
+    calls = []
+    scenario.write_time_history(table, tmp_path / "pieces.csv",
+                                progress=lambda done, rows: calls.append((done, rows)))
+    assert calls == [(1000, 2501), (2000, 2501), (2501, 2501)]
+    assert (tmp_path / "pieces.csv").read_bytes() == (tmp_path / "one.csv").read_bytes()

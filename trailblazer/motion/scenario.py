@@ -403,11 +403,30 @@ def _new_file_mode(path):
     return 0o666 & ~umask
 
 
-def write_time_history(table, output_path) -> None:
+#: Rows per piece when a long table is written with progress (:func:`write_time_history`).
+WRITE_CHUNK_ROWS = 100_000
+
+
+def _write_csv(table, stream, progress) -> None:
+    """``table.to_csv`` into ``stream``, in pieces of :data:`WRITE_CHUNK_ROWS` rows with
+    ``progress(rows written, rows)`` after each when ``progress`` is given (the same text)."""
+    if progress is None:
+        table.to_csv(stream, index=False, float_format="%.12g")
+        return
+    n = len(table)
+    for start in range(0, max(n, 1), WRITE_CHUNK_ROWS):
+        table.iloc[start:start + WRITE_CHUNK_ROWS].to_csv(
+            stream, index=False, float_format="%.12g", header=start == 0)
+        progress(min(start + WRITE_CHUNK_ROWS, n), n)
+
+
+def write_time_history(table, output_path, progress=None) -> None:
     """Write the CSV atomically: a temporary file beside ``output_path``, then os.replace.
 
     An existing output is replaced only by a complete file; on any error it is left as it
-    was and the temporary file removed. Devices and pipes are written in place.
+    was and the temporary file removed. Devices and pipes are written in place. With
+    ``progress``, a callable ``progress(rows written, rows)``, the table is written in pieces
+    of :data:`WRITE_CHUNK_ROWS` rows and the callable told after each (the same bytes).
 
     Raises
     ------
@@ -417,12 +436,13 @@ def write_time_history(table, output_path) -> None:
     out = Path(output_path)
     try:
         if out.exists() and not out.is_file():
-            table.to_csv(out, index=False, float_format="%.12g")
+            with open(out, "w", newline="") as stream:
+                _write_csv(table, stream, progress)
             return
         handle, name = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent)
         try:
             with os.fdopen(handle, "w", newline="") as stream:
-                table.to_csv(stream, index=False, float_format="%.12g")
+                _write_csv(table, stream, progress)
             os.chmod(name, _new_file_mode(out))   # mkstemp makes 0600; keep the usual mode
             os.replace(name, out)
         except BaseException:
@@ -478,8 +498,13 @@ def simulate_command(scenario_path, output_path, progress=True) -> int:
     except ValueError as exc:
         print(f"error: {shown}: {printable(str(exc))}", file=sys.stderr)
         return 3
+    def writing(done, rows):
+        print(f"{shown}: writing {output_path}: {done} of {rows} rows", file=sys.stderr)
+
+    # a long table takes a while to write (about 10 s per million rows on one core): say so
+    long_table = progress and len(table) > 2 * WRITE_CHUNK_ROWS
     try:
-        write_time_history(table, output_path)
+        write_time_history(table, output_path, progress=writing if long_table else None)
     except OutputError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 4
