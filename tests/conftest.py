@@ -46,9 +46,10 @@ def fast_build(tmp_path_factory) -> Path:
 BUILD_MODULES = {"test_pipeline", "test_build_faults", "test_notebooks"}
 #: Modules that drive headless Chromium (and build the book first).
 BROWSER_MODULES = {"test_browser", "test_pdf"}
-#: Modules whose fixtures integrate whole reentries or sweep fine meshes (tens of seconds).
+#: Modules whose fixtures integrate whole reentries or sweep fine meshes (tens of seconds),
+#: or that start studies and builds in processes to kill them (about a minute in all).
 SLOW_MODULES = {"test_motion_reentry", "test_motion_kernels", "test_motion_nesc",
-                "test_motion_nesc_spheres", "test_study_batch"}
+                "test_motion_nesc_spheres", "test_study_batch", "test_process_lifetimes"}
 
 #: Single tests of other modules that take tens of seconds (the slowest of the fast lane on
 #: two cores, by ``pytest --durations``): a Dask cluster, worker pools, whole simulated runs,
@@ -56,6 +57,8 @@ SLOW_MODULES = {"test_motion_reentry", "test_motion_kernels", "test_motion_nesc"
 SLOW_TESTS = {
     "test_study_runner.py::test_dask_local_cluster_gives_identical_numbers",
     "test_study_runner.py::test_two_workers_give_identical_numbers",
+    "test_study_runner.py::"
+    "test_study_on_local_workers_and_on_a_dask_scheduler_stores_the_same_numbers",
     "test_pressure_laws.py::test_frustum_ring_quadrature_against_scipy_quad",
     "test_motion_reliability.py::test_O7_interrupt_leaves_previous_output",
     "test_motion_reliability.py::test_S41_ardc_run_to_the_ground_ends_there_with_rc0",
