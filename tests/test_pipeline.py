@@ -225,3 +225,24 @@ def test_only_also_reruns_the_scorecard_when_the_results_it_reads_changed(tmp_pa
     plain = plan_stage(second, [nb07, nb08, nb99], build, hasher, params,
                        _upstream(build, first), only=False, force=False, later=True)
     assert [nb for nb, _ in plain.run] == [nb99] and plain.added == []
+
+
+def test_a_checkout_in_a_non_ascii_path_with_spaces_builds(tmp_path):
+    # B23: a clone under "ü 🚀 sp" runs a notebook and writes its results there
+    import os
+    import subprocess
+    import sys
+
+    where = tmp_path / "ü 🚀 sp" / "c"
+    where.parent.mkdir()
+    shutil.copytree(ROOT / "trailblazer", where / "trailblazer")
+    for folder in ("data", "notebooks", "book"):
+        shutil.copytree(ROOT / folder, where / folder)
+    result = subprocess.run([sys.executable, "-m", "trailblazer", "build", "--fast", "--only",
+                             "01", "--no-book", "--build-dir", str(where / "build")],
+                            cwd=where, capture_output=True, text=True, timeout=600,
+                            env={**os.environ, "PYTHONPATH": str(where)})
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "01_cpmax.ipynb ok" in result.stdout + result.stderr
+    results = json.loads((where / "build" / "results" / "01_cpmax.json").read_text())
+    assert results

@@ -375,8 +375,24 @@ def test_the_csv_can_go_to_standard_output(tmp_path):   # S76
     assert result.stdout.startswith("time") and len(result.stdout.splitlines()) == 302
 
 
+def test_a_relative_output_path_out_of_the_working_directory_is_written_there(tmp_path):
+    # S74: the path is the user's choice; it is written where it points, and said so
+    scenario = tmp_path / "s.toml"
+    scenario.write_text(BASE)
+    work = tmp_path / "a" / "b"
+    work.mkdir(parents=True)
+    (tmp_path / "out").mkdir()
+    result = subprocess.run([sys.executable, "-m", "trailblazer", "simulate", str(scenario),
+                             "-o", "../../out/x.csv"], cwd=work, capture_output=True,
+                            text=True, timeout=300, env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    assert result.returncode == 0, result.stderr
+    assert "-> ../../out/x.csv" in result.stderr
+    assert len((tmp_path / "out" / "x.csv").read_text().splitlines()) == 302
+
+
 def test_a_long_table_is_written_in_pieces_with_progress_and_the_same_bytes(tmp_path,
                                                                              monkeypatch):
+    # S55
     """A long time history (the review's 990 001 rows took a minute to write, silently) is
     written piece by piece with a progress line each; the file is the one-piece file."""
     import numpy as np
