@@ -7,8 +7,8 @@ Plain script (no asserts on time)::
 Goal (project issue 30): a closed mesh of about 50 000 triangles read from an STL file,
 181 angles of attack (0-180 deg, sideslip 0) in air (M 6.8, gamma 1.4, modified
 Newtonian), in at most 30 s on two cores, from reading the body file to the table. The
-mesh is the note's model 1 with nozzle and flared-skirt antenna revolved finely (176 x 68,
-50 688 faces) and written as an STL, so it has the concave afterbody that needs ray
+mesh is the note's model 1 with nozzle and flared-skirt antenna revolved finely (180 x 68,
+50 760 faces) and written as an STL, so it has the concave afterbody that needs ray
 casting, and the body file treats it as any user's mesh.
 
 The sweep is timed on ``--workers`` local processes (default 2) and in one process (wall
@@ -40,7 +40,7 @@ from trailblazer.geometry.mesh import PANEL_MESH, revolve
 from trailblazer.note import bodies
 
 ALPHA = np.linspace(0.0, 180.0, 181)
-STL_MESH = (176, 68)
+STL_MESH = (180, 68)   # 50 760 faces with the axis-reading antenna
 GOAL_S = 30.0
 
 BODY_FILE = """[body]
