@@ -87,3 +87,28 @@ def test_dense_envelope_at_80kft_does_not_depend_on_the_output_step():
     for step in (0.005, 0.01):
         np.testing.assert_allclose(values[step], values[0.001], rtol=0, atol=1e-4)
     np.testing.assert_allclose(values[0.001], sampled, rtol=0, atol=2e-3)
+
+
+def test_summary_of_a_run_that_ends_above_the_altitude_raises_or_gives_nan():
+    """A run that stops at 200 000 ft has no envelope at 80 000 ft: ``summary`` raises, or
+    with ``nan_outside`` gives NaN there and the same other numbers (largest angle, q)."""
+    import math
+
+    import numpy as np
+    import pandas as pd
+    import pytest
+
+    from trailblazer.motion.envelope import summary
+
+    t = np.linspace(0.0, 20.0, 4001)
+    history = pd.DataFrame({"altitudeMsl_ft": 250000.0 - 2500.0 * t,
+                            "totalAngleOfAttack_deg": 10.0 + 2.0 * np.sin(2 * np.pi * t),
+                            "dynamicPressure_lbf_ft2": 10.0 * t})
+    with pytest.raises(ValueError):
+        summary(history)
+    s = summary(history, nan_outside=True)
+    assert math.isnan(s["envelope_max_deg_at"]) and math.isnan(s["envelope_min_deg_at"])
+    assert s["max_total_alpha_deg"] == pytest.approx(12.0, abs=1e-6)
+    assert s["max_q_lbf_ft2"] == 200.0 and s["max_q_altitude_ft"] == 200000.0
+    inside = summary(history, at_altitude_ft=225000.0, nan_outside=True)
+    assert inside == summary(history, at_altitude_ft=225000.0)

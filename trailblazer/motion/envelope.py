@@ -209,12 +209,15 @@ def side_differences(envelope_a, envelope_b, altitudes_ft) -> tuple[float, float
     return (max(abs(a[1] - b[1]) for a, b in at), max(abs(a[0] - b[0]) for a, b in at))
 
 
-def summary(history, at_altitude_ft: float = 80000.0, envelope: dict | None = None) -> dict:
+def summary(history, at_altitude_ft: float = 80000.0, envelope: dict | None = None, *,
+            nan_outside: bool = False) -> dict:
     """Key numbers of one reentry run (the note's statements of p. 9).
 
     ``envelope`` (e.g. :func:`dense_envelope`) replaces the envelope of the samples
     (:func:`yaw_envelope`); the largest total angle is then the larger of the samples' and
-    the envelope's.
+    the envelope's. When the envelope does not reach ``at_altitude_ft`` (the run ended above
+    it), :func:`envelope_at` raises; with ``nan_outside`` the two envelope values are NaN
+    instead.
 
     Returns
     -------
@@ -229,7 +232,12 @@ def summary(history, at_altitude_ft: float = 80000.0, envelope: dict | None = No
     alpha = history["totalAngleOfAttack_deg"].to_numpy()
     q = history["dynamicPressure_lbf_ft2"].to_numpy()
     env = yaw_envelope(h, alpha) if envelope is None else envelope
-    top, bottom = envelope_at(env, at_altitude_ft)
+    try:
+        top, bottom = envelope_at(env, at_altitude_ft)
+    except ValueError:
+        if not nan_outside:
+            raise
+        top = bottom = float("nan")
     i_q = int(np.argmax(q))
     i_neck = int(np.argmin(env["max_deg"]))
     return {

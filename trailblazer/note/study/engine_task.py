@@ -46,16 +46,8 @@ def engine_outputs(history, thresholds_deg=()) -> dict:
     env = history.attrs["envelope"]
     h = history["altitudeMsl_ft"].to_numpy()
     alpha = history["totalAngleOfAttack_deg"].to_numpy()
-    try:
-        s = summary(history, EVALUATION_ALTITUDE_FT, envelope=env)
-    except ValueError:   # the envelope does not reach 80 000 ft (the run ended above it)
-        q = history["dynamicPressure_lbf_ft2"].to_numpy()
-        i_q = int(np.argmax(q))
-        s = {"envelope_max_deg_at": math.nan, "envelope_min_deg_at": math.nan,
-             "max_total_alpha_deg": float(max(alpha.max(),
-                                              np.max(env["max_deg"], initial=-np.inf))),
-             "max_q_lbf_ft2": float(q[i_q]), "max_q_altitude_ft": float(h[i_q]),
-             "final_altitude_ft": float(h[-1])}
+    # NaN envelope values when the run ended above 80 000 ft
+    s = summary(history, EVALUATION_ALTITUDE_FT, envelope=env, nan_outside=True)
     neck = envelope_neck(env)
     flight = stated_flight_numbers(history)
     neck_h = _nan(neck["neck_altitude_ft"])
