@@ -259,9 +259,10 @@ def _engine_primary(full, merged, run_keys, settings, workers, scheduler, progre
 
     The design choices of phase 2 (the tornado, the factorial levels) were made on the batch
     numbers alone, so every change they compare comes from one integrator. Returns what the
-    study stores: the engine's settings and, per statement, the batch integrator's value at
-    the primary point (its difference from the engine's is the integrator's part of any
-    reading's change from the primary).
+    study stores: the engine's settings and, per motion statement, the batch integrator's
+    value at the primary point and its distance from the engine's in tolerances
+    (:func:`.analysis.tolerance_scale`): the integrator's part of any reading's change from
+    the primary.
     """
     primary = next(i for i, d in enumerate(full) if d.stage == "primary")
     batch_table = analysis.statement_values([full[primary]],
@@ -275,10 +276,19 @@ def _engine_primary(full, merged, run_keys, settings, workers, scheduler, progre
             if key == run_keys[primary][run]:
                 merged["runs"][i][run] = runs[run]
                 shared += 1
+    batch = {s.key: float(batch_table[s.key]["values"][0])
+             for s in analysis.STATEMENTS if s.group == "motion"}
+    engine = analysis.statement_values([full[primary]], {
+        "runs": [merged["runs"][primary]], "afterbody": [merged["afterbody"][primary]]})
+    gaps = {}
+    for key, value in batch.items():
+        ours = float(engine[key]["values"][0])
+        if math.isfinite(value) and math.isfinite(ours):
+            gaps[key] = abs(value - ours) / analysis.tolerance_scale(key, ours)
     return {"rtol": settings.engine_rtol, "floor_ft": settings.engine_floor_ft,
-            "runs_replaced": shared,
-            "batch_at_primary": {s.key: float(batch_table[s.key]["values"][0])
-                                 for s in analysis.STATEMENTS if s.group == "motion"}}
+            "runs_replaced": shared, "batch_at_primary": batch,
+            # |batch - engine| at the primary point over each statement's tolerance scale
+            "batch_gap_tolerances": gaps}
 
 
 def point_of_label(result: dict, label: str) -> dict:
