@@ -122,8 +122,9 @@ def simulation(point: dict, model: str, damped: bool, *, floor_ft: float = 0.0,
     arm_ft = diameter_ft if point["arm_length"] == "base_diameter" else inputs.reference_length_ft
     cmq_factor = reading_value("cmq_rate", point["cmq_rate"]) / reading_value("cmq_rate", "half")
     cmq = inputs.cmq_per_rad * cmq_factor if damped else 0.0
-    rows = (lambda key: tuple(map(tuple, table[key]))) if table["mach"] else (
-        lambda key: tuple(table[key]))
+    def rows(key):   # one row per Mach number, or the one-dimensional table
+        return tuple(map(tuple, table[key])) if table["mach"] else tuple(table[key])
+
     aero = AxisymmetricTableAero(
         alpha_deg=tuple(table["alpha_deg"]), ca=rows("CA"), cn=rows("CN"),
         xcp_over_diameter=rows("xcp_over_diameter"),
