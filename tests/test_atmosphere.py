@@ -148,3 +148,24 @@ def test_geopotential_altitude_requires_altitude_above_earth_centre():
         geometric_altitude(r0, earth_radius_m=r0)
     # Closed form: z = r0 gives H = r0 / 2.
     assert geopotential_altitude(r0, earth_radius_m=r0) == pytest.approx(0.5 * r0, rel=1e-15)
+
+
+def test_shipped_us1976_table_equals_ambiance_on_its_grid():
+    # The engine's default US 1976 grid is read from a file written from ambiance, so that a
+    # run need not import it; the file must still be ambiance's values, to the bit.
+    import ambiance
+
+    from trailblazer.atmosphere.tabulated import US1976, US1976_TABLE
+
+    table = np.load(US1976_TABLE)
+    h = np.linspace(-1000.0, 81000.0, 8201)
+    ref = ambiance.Atmosphere(h)
+    assert table.shape == (5, h.size)
+    np.testing.assert_array_equal(table[0], h)
+    for row, column in zip(table[1:], (ref.temperature, ref.pressure, ref.density,
+                                       ref.speed_of_sound), strict=True):
+        np.testing.assert_array_equal(row, column)
+    # the atmosphere built from the file is the one built from ambiance (another grid)
+    shipped, computed = US1976(), US1976(step_m=10.0, top_m=80990.0)
+    for altitude_m in (-1000.0, 0.0, 12345.6, 80990.0):
+        assert shipped(altitude_m) == computed(altitude_m)

@@ -409,3 +409,29 @@ def test_a_long_table_is_written_in_pieces_with_progress_and_the_same_bytes(tmp_
                                 progress=lambda done, rows: calls.append((done, rows)))
     assert calls == [(1000, 2501), (2000, 2501), (2501, 2501)]
     assert (tmp_path / "pieces.csv").read_bytes() == (tmp_path / "one.csv").read_bytes()
+
+
+def test_time_history_csv_is_the_text_pandas_writes(tmp_path):
+    """The engine writes its CSV without pandas; the bytes are pandas' ``to_csv`` with
+    ``"%.12g"`` (NaN empty), for ordinary, tiny, huge, negative-zero, infinite and NaN values
+    and for a real run's table."""
+    import numpy as np
+    import pandas as pd
+
+    from trailblazer.motion import scenario
+    from trailblazer.motion.outputs import time_history_columns
+
+    rng = np.random.default_rng(7)
+    values = rng.standard_normal(400) * 10.0 ** rng.integers(-300, 300, 400)
+    values[:6] = [0.0, -0.0, np.inf, -np.inf, np.nan, 5e-324]
+    columns = {"time": np.arange(400) * 0.1, "x_ft": values, "y": values[::-1].copy()}
+    scenario.write_time_history(columns, tmp_path / "ours.csv")
+    expected = pd.DataFrame(columns).to_csv(index=False, float_format="%.12g",
+                                            lineterminator="\n")
+    assert (tmp_path / "ours.csv").read_text() == expected
+
+    result = scenario.simulate(scenario.load_scenario(ROOT / "scenarios" / "nesc_case02.toml"))
+    table = time_history_columns(result)
+    scenario.write_time_history(table, tmp_path / "run.csv")
+    assert (tmp_path / "run.csv").read_text() == pd.DataFrame(table).to_csv(
+        index=False, float_format="%.12g", lineterminator="\n")

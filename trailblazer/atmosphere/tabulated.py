@@ -7,7 +7,10 @@ temperature and speed of sound, log-linearly in pressure and density (exact for 
 isothermal layer; the grid error is checked in the tests against the source model).
 
 - :class:`US1976`: U.S. Standard Atmosphere 1976 from the ``ambiance`` package
-  (0-81 020 m), as in the NESC check-cases (NASA/TM-2015-218675).
+  (0-81 020 m), as in the NESC check-cases (NASA/TM-2015-218675). The default grid is
+  shipped with the package (:data:`US1976_TABLE`, written by :func:`save_us1976_table`), so
+  that a run does not import ``ambiance`` and, through it, ``scipy.optimize`` (0.4 s);
+  ``tests/test_atmosphere.py`` holds it equal to ``ambiance``'s values.
 - :class:`ARDC1959`: the ARDC model atmosphere 1959 (Minzner, Champion and Pond 1959; the
   note's ref. 14, p. 9), from :mod:`trailblazer.atmosphere`.
 - :class:`Exponential`: an isothermal exponential atmosphere, rho = rho0 exp(-h / H), the
@@ -20,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -38,7 +42,15 @@ __all__ = [
     "ambient_density_and_sound",
     "is_plain_tabulated",
     "atmosphere_by_name",
+    "US1976_TABLE",
+    "save_us1976_table",
 ]
+
+#: The US 1976 columns of :class:`US1976`'s default grid (10 m from -1 000 to 81 000 m):
+#: ``ambiance`` 1.3.1's ``Atmosphere(h)`` temperature, pressure, density and speed of sound,
+#: rows altitude, T, p, rho, a (SI), saved by :func:`save_us1976_table`.
+US1976_TABLE = Path(__file__).with_name("us1976_ambiance_10m.npy")
+_US1976_DEFAULT = (10.0, 81000.0)
 
 
 @dataclass(frozen=True)
@@ -150,15 +162,36 @@ class US1976(TabulatedAtmosphere):
     """
 
     def __init__(self, step_m: float = 10.0, top_m: float = 81000.0):
-        from ambiance import Atmosphere
-
         top_m = check_finite("top_m", top_m)
         if not (0 < top_m <= 81020.0):
             raise ValueError(f"top_m must be in (0, 81020] m, got {top_m}")
-        h = _grid(step_m, -1000.0, top_m)
-        atm = Atmosphere(h)
-        super().__init__("us1976", h, atm.temperature, atm.pressure, atm.density,
-                         atm.speed_of_sound)
+        if (step_m, top_m) == _US1976_DEFAULT and US1976_TABLE.is_file():
+            columns = np.load(US1976_TABLE)
+        else:
+            columns = _us1976_from_ambiance(step_m, top_m)
+        super().__init__("us1976", *columns)
+
+
+def _us1976_from_ambiance(step_m, top_m):
+    """Rows altitude, T, p, rho, a (SI) of ``ambiance`` on the grid of :class:`US1976`."""
+    from ambiance import Atmosphere
+
+    h = _grid(step_m, -1000.0, top_m)
+    atm = Atmosphere(h)
+    return np.array([h, atm.temperature, atm.pressure, atm.density, atm.speed_of_sound])
+
+
+def save_us1976_table(path=US1976_TABLE) -> Path:
+    """Write :data:`US1976_TABLE` (or ``path``) from ``ambiance``; return the path.
+
+    Run again after an upgrade of ``ambiance`` changes its values (the test comparing the
+    table with ``ambiance`` then fails)::
+
+        python -c "from trailblazer.atmosphere.tabulated import save_us1976_table as s; s()"
+    """
+    path = Path(path)
+    np.save(path, _us1976_from_ambiance(*_US1976_DEFAULT), allow_pickle=False)
+    return path
 
 
 class ARDC1959(TabulatedAtmosphere):

@@ -1,7 +1,8 @@
 """Time histories with the NESC / ANSI/AIAA S-119 variable names (NASA/TM-2015-218675).
 
 :func:`time_history` turns a :class:`~trailblazer.motion.integrate.SimulationResult` into a
-``pandas.DataFrame`` whose columns are named and scaled as in the NESC check-case files
+``pandas.DataFrame`` (:func:`time_history_columns`: the same columns as a dict of arrays,
+without pandas) whose columns are named and scaled as in the NESC check-case files
 (feet, slugs, pound-force, degrees, degrees Rankine), plus our own columns for the total
 angle of attack. :data:`COLUMNS` documents each column with its unit.
 """
@@ -9,7 +10,6 @@ angle of attack. :data:`COLUMNS` documents each column with its unit.
 from __future__ import annotations
 
 import numpy as np
-import pandas as pd
 
 from trailblazer.atmosphere.tabulated import (
     Exponential,
@@ -23,7 +23,7 @@ from trailblazer.motion.integrate import right_hand_side
 from trailblazer.motion.planet import dcm_eci_to_ecef, dcm_ned_to_ecef, geodetic_from_ecef
 from trailblazer.units import FT, KNOT, LBF, LBF_FT2, RANKINE, SLUG_FT3
 
-__all__ = ["COLUMNS", "time_history"]
+__all__ = ["COLUMNS", "time_history", "time_history_columns"]
 
 #: Column name -> description with unit of the :func:`time_history` table.
 COLUMNS = {
@@ -113,8 +113,21 @@ def _temperature_pressure(atmosphere, altitude_m):
             np.array([s.pressure_Pa for s in states], dtype=float))
 
 
-def time_history(result) -> pd.DataFrame:
+def time_history(result):
     """NESC-named time history of a simulation result (see :data:`COLUMNS`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        The columns of :func:`time_history_columns`, in that order.
+    """
+    import pandas as pd
+
+    return pd.DataFrame(time_history_columns(result))
+
+
+def time_history_columns(result) -> dict:
+    """The columns of :func:`time_history` as a dict of name to float array (no pandas).
 
     Vectorised: the frames in NumPy, the gravity, air and loads of every row by the
     engine's kernel in one compiled loop, so the table's cost is linear in its rows.
@@ -172,4 +185,4 @@ def time_history(result) -> pd.DataFrame:
         "trueAirspeed_nmi_h": airspeed / KNOT,
         "totalAngleOfAttack_deg": np.degrees(total_angle_of_attack(v_air_body)),
     }
-    return pd.DataFrame(columns)
+    return columns

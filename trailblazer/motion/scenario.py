@@ -39,6 +39,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+import numpy as np
+
 from trailblazer.motion.aero import AxisymmetricTableAero, NoAero, RateDamping
 from trailblazer.motion.integrate import (
     MAX_OUTPUT_ROWS,
@@ -51,7 +53,7 @@ from trailblazer.motion.integrate import (
     output_rows,
     simulate,
 )
-from trailblazer.motion.outputs import time_history
+from trailblazer.motion.outputs import time_history, time_history_columns
 from trailblazer.motion.rigidbody import MassProperties
 from trailblazer.motion.scenario_environment import (
     atmosphere_from_table,
@@ -407,17 +409,39 @@ def _new_file_mode(path):
 WRITE_CHUNK_ROWS = 100_000
 
 
+def _table_rows(table) -> int:
+    """Rows of ``table``: a DataFrame or a dict of equal-length columns."""
+    return len(next(iter(table.values()))) if isinstance(table, dict) else len(table)
+
+
+def _csv_text(table, names, start, stop) -> str:
+    """Rows ``start:stop`` of ``table`` as CSV lines: each value ``"%.12g"``, NaN empty.
+
+    The text ``DataFrame.to_csv(index=False, float_format="%.12g", header=False)`` writes
+    for float columns (``tests/test_scenario_hostile.py`` compares the two), without pandas.
+    """
+    block = np.column_stack([np.asarray(table[name], dtype=float)[start:stop]
+                             for name in names])
+    line = ",".join(["%.12g"] * len(names)) + "\n"
+    if not np.isnan(block).any():
+        return "".join([line % row for row in map(tuple, block.tolist())])
+    return "".join(",".join("" if v != v else f"{v:.12g}" for v in row) + "\n"
+                   for row in block.tolist())
+
+
 def _write_csv(table, stream, progress) -> None:
-    """``table.to_csv`` into ``stream``, in pieces of :data:`WRITE_CHUNK_ROWS` rows with
-    ``progress(rows written, rows)`` after each when ``progress`` is given (the same text)."""
-    if progress is None:
-        table.to_csv(stream, index=False, float_format="%.12g")
-        return
-    n = len(table)
-    for start in range(0, max(n, 1), WRITE_CHUNK_ROWS):
-        table.iloc[start:start + WRITE_CHUNK_ROWS].to_csv(
-            stream, index=False, float_format="%.12g", header=start == 0)
-        progress(min(start + WRITE_CHUNK_ROWS, n), n)
+    """``table`` (a DataFrame or a dict of columns) as CSV into ``stream``, header first, in
+    pieces of :data:`WRITE_CHUNK_ROWS` rows with ``progress(rows written, rows)`` after each
+    when ``progress`` is given (the same text either way)."""
+    names = list(table)
+    n = _table_rows(table)
+    stream.write(",".join(names) + "\n")
+    for start in range(0, n, WRITE_CHUNK_ROWS):
+        stream.write(_csv_text(table, names, start, start + WRITE_CHUNK_ROWS))
+        if progress is not None:
+            progress(min(start + WRITE_CHUNK_ROWS, n), n)
+    if progress is not None and n == 0:
+        progress(0, 0)
 
 
 def write_time_history(table, output_path, progress=None) -> None:
@@ -483,8 +507,9 @@ def simulate_command(scenario_path, output_path, progress=True) -> int:
     interval = min(max(sim.duration_s / 20.0, 1e-3), 1.0)
     code, partial = 0, None
     try:
-        result, table = run_scenario(sim, progress=report if progress else None,
-                                     progress_interval_s=interval)
+        result = simulate(sim, progress=report if progress else None,
+                          progress_interval_s=interval)
+        table = time_history_columns(result)
     except KeyboardInterrupt:
         print(f"error: {shown}: interrupted; nothing written to {output_path}",
               file=sys.stderr)
@@ -494,7 +519,7 @@ def simulate_command(scenario_path, output_path, progress=True) -> int:
         if exc.result is None or exc.result.time_s.size == 0:
             return 3
         code, result, partial = 3, exc.result, True
-        table = time_history(result)
+        table = time_history_columns(result)
     except ValueError as exc:
         print(f"error: {shown}: {printable(str(exc))}", file=sys.stderr)
         return 3
@@ -502,7 +527,8 @@ def simulate_command(scenario_path, output_path, progress=True) -> int:
         print(f"{shown}: writing {output_path}: {done} of {rows} rows", file=sys.stderr)
 
     # a long table takes a while to write (about 10 s per million rows on one core): say so
-    long_table = progress and len(table) > 2 * WRITE_CHUNK_ROWS
+    rows = _table_rows(table)
+    long_table = progress and rows > 2 * WRITE_CHUNK_ROWS
     try:
         write_time_history(table, output_path, progress=writing if long_table else None)
     except OutputError as exc:
@@ -510,6 +536,6 @@ def simulate_command(scenario_path, output_path, progress=True) -> int:
         return 4
     what = "stopped by the guard" if partial else "ended"
     print(f"{shown}: {what} ({result.status}) at t = {result.time_s[-1]:.6g} s, altitude "
-          f"{table['altitudeMsl_ft'].iloc[-1]:.1f} ft; {len(table)} rows -> {output_path}",
+          f"{table['altitudeMsl_ft'][-1]:.1f} ft; {rows} rows -> {output_path}",
           file=sys.stderr)
     return code
