@@ -21,7 +21,9 @@ then runs each in its own process (JSBSim with all four integrators set to Adams
 being zero) and prints the CPU time (user + system) of each process and their ratio, and
 the largest differences over the common output instants before the floor: altitude (goal
 0.1 ft), total angle of attack (goal 1e-3 deg) and JSBSim's geodetic latitude against the
-engine's.
+engine's. It also times the floor of any engine process (:data:`FLOOR_SCRIPT`: NumPy,
+``scipy.integrate`` and Numba imported, one cached compiled function called), which no
+change to the engine's own code can go below.
 """
 
 from __future__ import annotations
@@ -44,6 +46,19 @@ SCENARIO = ROOT / "scenarios" / "trailblazer_model1.toml"
 #: JSBSim's enum for Adams-Bashforth 4 (FGPropagate: 0 none, 1 rect. Euler, 2 trapezoidal,
 #: 3 AB2, 4 AB3, 5 AB4).
 ADAMS_BASHFORTH_4 = 5
+#: What every engine process pays before it integrates anything.
+FLOOR_SCRIPT = """import numba
+import numpy as np
+import scipy.integrate  # noqa: F401
+
+
+@numba.njit(cache=True)
+def total(x):
+    return x.sum()
+
+
+total(np.ones(3))
+"""
 
 
 def scenario_us1976(text: str) -> str:
@@ -264,6 +279,11 @@ def main(argv=None) -> int:
                               "-o", str(ours_csv), "-q"], env)
         cpu_jsbsim = _cpu_of([sys.executable, str(Path(__file__).resolve()), "--dt",
                               str(args.dt), "--jsbsim-child", str(work), str(jsb_csv)], env)
+        # the floor of any engine run: NumPy, SciPy's integrators and Numba imported and
+        # one cached compiled function called (its cache written by a first, untimed run)
+        (work / "floor.py").write_text(FLOOR_SCRIPT)
+        subprocess.run([sys.executable, str(work / "floor.py")], check=True, env=env)
+        cpu_floor = _cpu_of([sys.executable, str(work / "floor.py")], env)
         import pandas as pd
 
         ours = pd.read_csv(ours_csv)
@@ -284,6 +304,8 @@ def main(argv=None) -> int:
     print(f"  CPU (user+sys) of one process each: engine {cpu_engine:.2f} s, JSBSim "
           f"{cpu_jsbsim:.2f} s; engine / JSBSim = {cpu_engine / cpu_jsbsim:.2f} "
           f"(goal <= 1); load average {os.getloadavg()[0]:.1f}")
+    print(f"  floor: a process importing NumPy, scipy.integrate and Numba and calling one "
+          f"cached compiled function: {cpu_floor:.2f} s ({cpu_floor / cpu_jsbsim:.2f} x JSBSim)")
     print(f"  {len(i)} common instants to t = {end:.3f} s: max |dh| {dh.max():.4f} ft "
           f"(goal 0.1), max |d alpha_t| {da.max():.5f} deg (goal 1e-3), max |d latitude| "
           f"{dlat_ft.max():.4f} ft")
