@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from trailblazer.aero.faces import as_face_geometry, sin_delta
-from trailblazer.aero.panel import _law_loads
+from trailblazer.aero.panel import law_loads
 from trailblazer.aero.pressure_laws import LawSet, panel_kinds
 from trailblazer.aero.shadow import loaded_fractions
 from trailblazer.validate import check_finite, check_greater, check_range
@@ -104,7 +104,7 @@ def coefficients(mesh, alpha_deg, beta_deg, laws, moment_center, ref_area, ref_l
         part = slice(lo, lo + chunk)
         s = sin_delta(geometry, v_hat[part])
         fraction, centroid = loaded_fractions(geometry, v_hat[part], s > 0.0, shadowing)
-        cp, centroid = _law_loads(geometry, s, fraction, centroid, laws, kinds)
+        cp, centroid = law_loads(geometry, s, fraction, centroid, laws, kinds)
         total[part] = cp @ force
         arm = centroid - centre
         moment[part] = np.einsum("km,kmj->kj", cp, np.cross(arm, force[None, :, :]))

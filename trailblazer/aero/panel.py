@@ -108,6 +108,7 @@ __all__ = [
     "PRESSURE_LAWS",
     "FaceGeometry",
     "face_geometry",
+    "law_loads",
     "exposed_faces",
     "flow_direction",
     "SHADOW_RULES",
@@ -160,12 +161,39 @@ def _shadow_of(geometry, v_hat, s, shadowing, shadow, rays):
     return wetted_faces(geometry, v_hat, s > 0.0, shadowing, rays).astype(float), None
 
 
-def _law_loads(geometry, s, fraction, centroid, laws, kinds=None):
-    """Face Cp (k, m) under ``laws`` and the load centroids (k, m, 3) or None.
+def law_loads(geometry, s, fraction, centroid, laws, kinds=None):
+    """Face Cp under a general ``laws`` set and where each face's load acts.
 
     Fraction rule (``centroid`` given): the lit part ``f W`` acts at the visible centroid
     c_v, the wake part ``(1 - f) H`` at the hidden centroid, ``(c - f c_v) / (1 - f)``; their
     resultant acts at ``(f W c_v + H (c - f c_v)) / (f W + H)``, which is c_v where H = 0.
+    Used by :func:`~trailblazer.aero.panel.coefficients` and by
+    :mod:`trailblazer.aero.attitude` at sideslip.
+
+    Parameters
+    ----------
+    geometry : trailblazer.aero.faces.FaceGeometry
+        The mesh's faces (:func:`~trailblazer.aero.faces.face_geometry`).
+    s : numpy.ndarray
+        (k, m) sine of the local inclination of each face to the flow, for k flow
+        directions.
+    fraction : numpy.ndarray
+        (k, m) lit fraction of each face, in [0, 1].
+    centroid : numpy.ndarray or None
+        (k, m, 3) visible centroids of the fraction rule, or None for the centroid rule (a
+        face is wholly lit when its fraction exceeds one half).
+    laws : trailblazer.aero.pressure_laws.LawSet
+    kinds : numpy.ndarray, optional
+        Surface kind of each face (:func:`~trailblazer.aero.pressure_laws.panel_kinds`);
+        computed from ``geometry`` when omitted.
+
+    Returns
+    -------
+    cp : numpy.ndarray
+        (k, m) pressure coefficient of each face.
+    load_point : numpy.ndarray or None
+        (k, m, 3) point where each face's load acts (same length unit as the mesh), or None
+        with the centroid rule.
     """
     if kinds is None:
         kinds = panel_kinds(geometry.law, geometry.component, geometry.normal)
@@ -216,7 +244,7 @@ def _face_loads(geometry, s, fraction, centroid, cp_max, laws, kinds=None):
     peak = _newtonian_peaks(geometry, cp_max, laws, kinds)
     if peak is not None:
         return _newtonian_cp(s, peak, fraction), centroid
-    return _law_loads(geometry, s, fraction, centroid, laws, kinds)
+    return law_loads(geometry, s, fraction, centroid, laws, kinds)
 
 
 def _loads(geometry, alpha, cp_max, shadowing, shadow, rays=None, laws=None):
