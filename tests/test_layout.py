@@ -8,6 +8,8 @@
   literal or quoted in a string (captions included) in ``trailblazer/`` outside the data
   loaders, nor in notebook code cells, apart from the occurrences still listed in
   ``STILL_TYPED``: they come from ``data/`` with their provenance;
+- the study's statements (``data/study_statements.csv``) quote no fact of the note either:
+  their descriptions take it from the claims register;
 - every third-party import of the package is declared in ``pyproject.toml``, and
   DEVELOPING.md names every module;
 - importing every module of the package opens no file in ``data/``;
@@ -160,8 +162,6 @@ STILL_TYPED = {
     ("trailblazer/note/bodies.py", 0.102), ("trailblazer/note/bodies.py", 0.117),
     ("trailblazer/note/reentry.py", 0.324),
     ("trailblazer/note/study/afterbody.py", 174.0),
-    ("trailblazer/note/study/statements.py", 2.75),
-    ("trailblazer/note/study/statements.py", 17.4),
     ("trailblazer/note/study/outputs.py", 17.4),
     ("notebooks/02_models_fig01_02.ipynb", 0.102), ("notebooks/02_models_fig01_02.ipynb", 0.117),
     ("notebooks/02_models_fig01_02.ipynb", 0.662),
@@ -198,6 +198,18 @@ def test_no_new_note_fact_typed_in_code_or_notebooks():
                     for w in v)
     gone = sorted(STILL_TYPED - set(typed))
     assert not gone, f"no longer typed: remove from STILL_TYPED: {gone}"
+
+
+def test_the_study_statements_quote_no_fact_of_the_note():
+    # data/study_statements.csv describes each statement in words and takes the note's value
+    # from the claim of the register on load ("{note}"): a number of the note typed into its
+    # descriptions or notes would be a second copy that can drift
+    rows = _data_rows("study_statements.csv")
+    assert len(rows) > 20
+    found = [(row["key"], column, fact) for row in rows for column in ("description", "note")
+             for fact in NOTE_FACTS if _quotes(row[column], fact)]
+    assert not found, f"facts of the note typed into study_statements.csv: {found}"
+    assert any("{note}" in row["description"] for row in rows)
 
 
 def test_the_checker_finds_a_typed_fact():

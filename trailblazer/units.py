@@ -69,6 +69,7 @@ UNITS: dict[str, tuple[str, float, float]] = {
     "Pa": ("pressure", 1.0, 0.0),
     "atm": ("pressure", ATM, 0.0),
     "lb/ft^2": ("pressure", LBF_FT2, 0.0),
+    "lbf/ft^2": ("pressure", LBF_FT2, 0.0),
     "kg/m^3": ("density", 1.0, 0.0),
     "slug/ft^3": ("density", SLUG_FT3, 0.0),
     "K": ("temperature", 1.0, 0.0),

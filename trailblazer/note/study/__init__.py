@@ -8,7 +8,8 @@
 - :mod:`~trailblazer.note.study.batch`: many runs at once (:mod:`trailblazer.motion.batch`:
   the engine's equations in non-rolling axes, fixed-step RK4, vectorised over runs)
 - :mod:`~trailblazer.note.study.outputs`: the stated numbers of one run
-- :mod:`~trailblazer.note.study.statements`: the note's statements and their claims
+- :mod:`~trailblazer.note.study.statements`: the note's statements the study tests
+  (``data/study_statements.csv``) and their claims
 - :mod:`~trailblazer.note.study.runner`: batches on joblib or Dask, cached, with progress
 - :mod:`~trailblazer.note.study.design`: one-at-a-time, Morris, factorial and Sobol designs
 - :mod:`~trailblazer.note.study.analysis`: sensitivities, the feasible set, the summary

@@ -24,7 +24,7 @@ import numpy as np
 
 from trailblazer.note.study.design import problem
 from trailblazer.note.study.register import parameters
-from trailblazer.note.study.statements import STATEMENTS, claim, judge, statement_value
+from trailblazer.note.study.statements import claim, judge, statement_value, statements
 from trailblazer.note.study.trajectories import point_outputs
 
 __all__ = ["statement_values", "tornado", "morris_indices", "sobol_indices", "importance",
@@ -36,7 +36,7 @@ def statement_values(points, evaluation) -> dict:
     """``{statement key: {"values": array, "passes": bool array}}`` over ``points``."""
     out = {}
     inputs = [point_outputs(d.point) for d in points]
-    for s in STATEMENTS:
+    for s in statements():
         values = np.array([statement_value(s, runs, after, given) for runs, after, given in
                            zip(evaluation["runs"], evaluation["afterbody"], inputs,
                                strict=True)])
@@ -108,7 +108,7 @@ def tolerance_scale(key: str, reference: float) -> float:
     1 (the statement's unit) when that is 0. ``reference`` is unused for these rules and kept
     for bounds a future rule may measure from our value.
     """
-    c = claim(next(s for s in STATEMENTS if s.key == key))
+    c = claim(next(s for s in statements() if s.key == key))
     tol = c.tolerance
     if tol.rule == "range":
         scale = 0.5 * (c.note_high - c.note_low) + tol.amount
@@ -209,7 +209,7 @@ def claim_summary(design, table) -> dict:
     """
     primary = next(i for i, d in enumerate(design) if d.stage == "primary")
     out = {}
-    for s in STATEMENTS:
+    for s in statements():
         t = table[s.key]
         c = claim(s)
         finite = _finite(t["values"])

@@ -26,6 +26,7 @@ from trailblazer.note.study.runner import (
     onset_thresholds_deg,
     study_version,
 )
+from trailblazer.note.study.statements import statements
 from trailblazer.note.study.tables import register_digest
 from trailblazer.note.study.trajectories import RUNS
 from trailblazer.publish.lock import directory_lock
@@ -173,7 +174,7 @@ def _run_study(n_runs, workers, scheduler, seed, settings, progress, morris, sob
     tornado = analysis.tornado(phase1, table1)
     # SALib's bootstrap of mu_star_conf draws random numbers: seed it from the study's seed
     morris_result = analysis.morris_indices(phase1, table1, seed=seed) if morris else {}
-    motion_keys = [s.key for s in analysis.STATEMENTS if s.group == "motion"]
+    motion_keys = [s.key for s in statements() if s.group == "motion"]
     ranking = analysis.importance(morris_result) if morris else oat_importance(tornado)
     motion_ranking = (analysis.importance(morris_result, motion_keys) if morris
                       else oat_importance(tornado, motion_keys))
@@ -277,7 +278,7 @@ def _engine_primary(full, merged, run_keys, settings, workers, scheduler, progre
                 merged["runs"][i][run] = runs[run]
                 shared += 1
     batch = {s.key: float(batch_table[s.key]["values"][0])
-             for s in analysis.STATEMENTS if s.group == "motion"}
+             for s in statements() if s.group == "motion"}
     engine = analysis.statement_values([full[primary]], {
         "runs": [merged["runs"][primary]], "afterbody": [merged["afterbody"][primary]]})
     gaps = {}

@@ -6,7 +6,7 @@ entry ``11_reconstruction:sensitivity.<claim id>``; the scorecard
 tolerance to the value of every reading listed there. Two sources fill them:
 
 - :func:`statement_entries`: the claims the study's statements judge
-  (:data:`~trailblazer.note.study.statements.STATEMENTS`), from the primary,
+  (:func:`~trailblazer.note.study.statements.statements`), from the primary,
   one-at-a-time and factorial points of a study result (the Morris and Sobol samples are
   random mixtures and are left out of the list; they count in ``low`` and ``high``);
 - :func:`geometry_entries`: the afterbody claims near 180 deg (the ``|CA|`` orderings, the CA
@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 
-from trailblazer.note.study.statements import STATEMENTS
+from trailblazer.note.study.statements import statements
 
 __all__ = ["LISTED_STAGES", "GEOMETRY_CLAIMS", "statement_entries", "geometry_entries"]
 
@@ -56,7 +56,7 @@ def statement_entries(result: dict) -> dict:
     """
     stage_of = [(d["stage"], d["label"]) for d in result["design"]]
     out = {}
-    for s in STATEMENTS:
+    for s in statements():
         if s.claim_id is None:
             continue
         values = result["values"][s.key]

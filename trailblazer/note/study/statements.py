@@ -1,23 +1,75 @@
 """The note's motion and afterbody statements the study tests, tied to the claims register.
 
-Each :class:`Statement` names the claim of ``data/claims.csv`` whose note value and tolerance
+The statements are the rows of ``data/study_statements.csv``: :func:`statements` reads and
+validates the file once and returns them in file order; the module attribute ``STATEMENTS``
+is the same tuple, read when first asked for (importing the module reads no file). Each
+:class:`Statement` names the claim of ``data/claims.csv`` whose note value and tolerance
 judge it, and how its value is made from the study's outputs of one point: a run output
-(``run``: model, damped, output of :mod:`~trailblazer.note.study.outputs`), a difference of two run
-outputs, or an
-afterbody output (:func:`trailblazer.note.study.afterbody.afterbody_outputs`). One statement
-has no row in the register: the antenna is never exposed (p. 9), judged as the largest total
-angle of the damped model 1 run minus the antenna onset of the point's reading, <= 0.
+(``run``: model, damped, output of :mod:`~trailblazer.note.study.outputs`), a difference of
+two outputs, an afterbody output (:func:`trailblazer.note.study.afterbody.afterbody_outputs`)
+or an input of the point (:func:`trailblazer.note.study.trajectories.point_outputs`). One
+statement has no row in the register: the antenna is never exposed (p. 9), judged as the
+largest total angle of the damped model 1 run minus the antenna onset of the point's
+reading, <= 0.
+
+Columns of the file:
+
+``key``
+    the statement's name in the study's results (lower-case snake_case, unique).
+``claim_id``
+    the id of its claim in ``data/claims.csv``; empty for a statement the register lacks.
+``description``
+    what is computed, in words; the field ``{note}`` is replaced by the claim's note value
+    and unit (:meth:`~trailblazer.note.claims.register.Claim.note_display`), so that the
+    note's numbers are written once, in the register.
+``unit``
+    a unit of :data:`trailblazer.units.UNITS`, the claim's own or a spelling of it.
+``term``, ``minus_term``
+    the statement's value is ``term`` minus ``minus_term`` (empty: ``term`` alone). A term
+    is ``run:<model>:damped:<output>`` or ``run:<model>:undamped:<output>`` for an output of
+    a reentry run (:data:`~trailblazer.note.study.outputs.RUN_OUTPUTS`), and
+    ``afterbody:<model>:<output>`` or ``point:<model>:<output>`` for an afterbody output or
+    an input of the point.
+``group``
+    ``motion``, ``afterbody`` or ``point`` (how the study's tables and tornado plots
+    group the statements).
+``page``, ``confidence``
+    provenance: the claim's page and confidence, written again and checked against the
+    register so that the file names its sources; the row without a claim gives its own.
+``note``
+    anything a reader should know; required for a statement without a claim.
 """
 
 from __future__ import annotations
 
 import functools
 import math
+import re
 from dataclasses import dataclass, replace
+from pathlib import Path
 
+from trailblazer.note.bodies import MODELS
 from trailblazer.note.claims import evaluate_claim, load_claims, parse_tolerance
+from trailblazer.note.data import CONFIDENCE_LEVELS, DATA_DIR, DataFileError, read_csv_rows
+from trailblazer.note.study.outputs import RUN_OUTPUTS
+from trailblazer.units import UNITS
 
-__all__ = ["Statement", "STATEMENTS", "claim", "judge", "statement_value"]
+__all__ = ["Statement", "STATEMENTS_FILE", "STATEMENT_COLUMNS", "GROUPS",
+           "TERM_SOURCES", "statements", "load_statements", "claim", "judge",
+           "statement_value"]
+
+#: The file of the study's statements, in ``data/``.
+STATEMENTS_FILE = "study_statements.csv"
+#: Its columns (any order in the file; more columns are allowed).
+STATEMENT_COLUMNS = ("key", "claim_id", "description", "unit", "term", "minus_term", "group",
+                     "page", "confidence", "note")
+#: The allowed ``group`` of a statement.
+GROUPS = ("motion", "afterbody", "point")
+#: The allowed source of a term: a reentry run, the afterbody outputs, the point's inputs.
+TERM_SOURCES = ("run", "afterbody", "point")
+_DAMPING = {"damped": True, "undamped": False}
+_NOTE_FIELD = "{note}"
+_NAME = re.compile(r"[a-z][a-z0-9_]*\Z")
 
 
 @dataclass(frozen=True)
@@ -38,107 +90,155 @@ class Statement:
     group: str = "motion"
 
 
-def _run(model, damped, output):
-    return ("run", model, damped, output)
-
-
-#: The study's statements of the note, one :class:`Statement` each.
-STATEMENTS = (
-    Statement("m1_damped_envelope_80kft", "C66", "model 1 damped: envelope at 80 000 ft "
-              "(note 0.8 deg)", "deg", (_run("model1", True, "envelope_max_deg_80kft"),)),
-    Statement("m1_undamped_envelope_80kft", "C67", "model 1 undamped: envelope at 80 000 ft "
-              "(note 2.75 deg)", "deg", (_run("model1", False, "envelope_max_deg_80kft"),)),
-    Statement("m1_min_side_difference_80kft", "C68", "model 1: minimum side damped minus "
-              "undamped at 80 000 ft (note: the same)", "deg",
-              (_run("model1", True, "envelope_min_deg_80kft"),
-               _run("model1", False, "envelope_min_deg_80kft"))),
-    Statement("m1_damped_neck", "C69", "model 1 damped: neck (width) minus max-q altitude",
-              "ft", (_run("model1", True, "neck_minus_max_q_altitude_ft"),)),
-    Statement("m1_undamped_neck", "C70", "model 1 undamped: neck (width) minus max-q "
-              "altitude", "ft", (_run("model1", False, "neck_minus_max_q_altitude_ft"),)),
-    # the register reads model 2's neck as where the width is narrowest (it never reopens
-    # by the neck rule in our runs): the same quantity here
-    Statement("m2_damped_neck", "C71", "model 2 damped: narrowest envelope width minus "
-              "max-q altitude", "ft", (_run("model2", True, "narrowest_altitude_ft"),
-                                       _run("model2", True, "max_q_altitude_ft"))),
-    Statement("m1_damped_max_alpha", "C62", "model 1 damped: largest total angle (note: "
-              "never above the physical boundary angle)", "deg",
-              (_run("model1", True, "max_total_alpha_deg"),)),
-    Statement("m2_damped_max_alpha", "C63", "model 2 damped: largest total angle (note: "
-              "never above the physical boundary angle)", "deg",
-              (_run("model2", True, "max_total_alpha_deg"),)),
-    Statement("m1_antenna_never_exposed", None, "model 1 damped: largest total angle minus "
-              "the antenna onset of the reading (note: never exposed, p. 9)", "deg",
-              (_run("model1", True, "max_total_alpha_deg"),
-               ("afterbody", "model1", True, "antenna_onset_alpha_deg"))),
-    Statement("m1_envelope_decreases", "C64", "model 1 damped: envelope at 80 000 ft minus "
-              "the initial total angle (note: decreases)", "deg",
-              (_run("model1", True, "envelope_max_deg_80kft"),
-               _run("model1", True, "initial_total_alpha_deg"))),
-    Statement("m2_envelope_decreases", "C65", "model 2 damped: envelope at 80 000 ft minus "
-              "the initial total angle (note: decreases)", "deg",
-              (_run("model2", True, "envelope_max_deg_80kft"),
-               _run("model2", True, "initial_total_alpha_deg"))),
-    Statement("m1_max_q", "C72", "model 1: largest dynamic pressure (Fig. 11 axis "
-              "14 000 lb/ft^2)", "lbf/ft^2", (_run("model1", True, "max_q_lbf_ft2"),)),
-    Statement("m2_max_q", "C73", "model 2: largest dynamic pressure", "lbf/ft^2",
-              (_run("model2", True, "max_q_lbf_ft2"),)),
-    Statement("m1_speed_100kft", "C22", "model 1: speed at 100 000 ft (note 15 900 ft/s)",
-              "ft/s", (_run("model1", True, "speed_ft_s_100kft"),)),
-    Statement("m1_mach_100kft", "C23", "model 1: Mach number at 100 000 ft (note 16.0)", "1",
-              (_run("model1", True, "mach_100kft"),)),
-    Statement("m1_reynolds_mach_6_8", "C09", "model 1: flight Re/ft at the air Mach number "
-              "(note 4.75e6)", "1/ft", (_run("model1", True, "reynolds_per_ft_at_air_mach"),)),
-    Statement("m1_reynolds_mach_21_2", "C10", "model 1: flight Re/ft at the helium Mach "
-              "number (note 1.79e4)", "1/ft",
-              (_run("model1", True, "reynolds_per_ft_at_helium_mach"),)),
-    Statement("m1_reynolds_mach_17_4", "C11", "model 1: flight Re/ft where the body passes "
-              "M 17.4 (note 8.6e6, the helium tunnel's)", "1/ft",
-              (_run("model1", True, "reynolds_per_ft_at_tunnel_equivalent_mach"),)),
-    Statement("m1_antenna_onset_air", "C55", "model 1: antenna onset (note 15-20 deg, air)",
-              "deg", (("afterbody", "model1", True, "antenna_onset_alpha_deg"),), "afterbody"),
-    Statement("m2_antenna_onset_air", "C56", "model 2: antenna onset (note 15-20 deg, air)",
-              "deg", (("afterbody", "model2", True, "antenna_onset_alpha_deg"),), "afterbody"),
-    Statement("m1_antenna_onset_helium", "C57", "model 1: antenna onset (note 17-22 deg, "
-              "helium; Newtonian shadowing is geometric)", "deg",
-              (("afterbody", "model1", True, "antenna_onset_alpha_deg"),), "afterbody"),
-    Statement("m2_antenna_onset_helium", "C58", "model 2: antenna onset (note 17-22 deg, "
-              "helium)", "deg",
-              (("afterbody", "model2", True, "antenna_onset_alpha_deg"),), "afterbody"),
-    Statement("m1_cn_max_increase", "C35", "model 1: rise of the largest CN with nozzle and "
-              "antenna (note 10 %)", "percent",
-              (("afterbody", "model1", True, "cn_max_increase_percent"),), "afterbody"),
-    Statement("m2_cn_max_increase", "C39", "model 2: rise of the largest CN (note 6 %)",
-              "percent", (("afterbody", "model2", True, "cn_max_increase_percent"),),
-              "afterbody"),
-    Statement("m1_cn_effect_onset", "C30", "model 1: first measurable afterbody effect on CN "
-              "(note about 40 deg)", "deg",
-              (("afterbody", "model1", True, "cn_effect_onset_alpha_deg"),), "afterbody"),
-    Statement("m2_cn_effect_onset", "C31", "model 2: first measurable afterbody effect on CN "
-              "(note about 40 deg)", "deg",
-              (("afterbody", "model2", True, "cn_effect_onset_alpha_deg"),), "afterbody"),
-    Statement("m1_ca_effect_onset", "C42", "model 1: first afterbody effect on CA (note "
-              "about 70 deg)", "deg",
-              (("afterbody", "model1", True, "ca_effect_onset_alpha_deg"),), "afterbody"),
-    Statement("m2_ca_effect_onset", "C43", "model 2: first afterbody effect on CA (note "
-              "about 70 deg)", "deg",
-              (("afterbody", "model2", True, "ca_effect_onset_alpha_deg"),), "afterbody"),
-    Statement("m1_base_area", "C15", "model 1: base area of the base-diameter reading "
-              "(Table I reference area 2.0 ft^2)", "ft^2",
-              (("point", "model1", True, "base_area_ft2"),), "point"),
-    Statement("m1_weight", "C18", "model 1: Table I weight of the reading (note: about "
-              "40-pound payload)", "lb", (("point", "model1", True, "weight_lb"),), "point"),
-    Statement("m1_alpha_cn_max", "C34", "model 1: angle of the largest CN with nozzle and "
-              "antenna (note 90 deg)", "deg",
-              (("afterbody", "model1", True, "alpha_cn_max_deg"),), "afterbody"),
-    Statement("m2_alpha_cn_max", "C38", "model 2: angle of the largest CN (note 85 deg)",
-              "deg", (("afterbody", "model2", True, "alpha_cn_max_deg"),), "afterbody"),
-)
-
-
 @functools.cache
 def _claims() -> dict:
     return {c.id: c for c in load_claims()}
+
+
+def _term(text: str, where: str, column: str) -> tuple:
+    """Parse one term cell (see the module docstring) into ``(source, model, damped, output)``.
+
+    Afterbody and point terms get ``damped = True``, which :func:`statement_value` ignores.
+    """
+    parts = text.split(":")
+    source = parts[0]
+    if source not in TERM_SOURCES:
+        raise DataFileError(f"{where}, column {column!r}: source {source!r} of {text!r} is not "
+                            f"one of {TERM_SOURCES}")
+    form = ("run:<model>:damped|undamped:<output>" if source == "run"
+            else f"{source}:<model>:<output>")
+    if len(parts) != (4 if source == "run" else 3):
+        raise DataFileError(f"{where}, column {column!r}: {text!r} is not of the form {form}")
+    model, output = parts[1], parts[-1]
+    if model not in MODELS:
+        raise DataFileError(f"{where}, column {column!r}: model {model!r} of {text!r} is not "
+                            f"one of {MODELS}")
+    damped = True
+    if source == "run":
+        if parts[2] not in _DAMPING:
+            raise DataFileError(f"{where}, column {column!r}: {parts[2]!r} of {text!r} is not "
+                                f"one of {tuple(_DAMPING)}")
+        damped = _DAMPING[parts[2]]
+        if output not in RUN_OUTPUTS:
+            raise DataFileError(f"{where}, column {column!r}: {output!r} is not an output of "
+                                f"a run; outputs: {', '.join(RUN_OUTPUTS)}")
+    elif not _NAME.match(output):
+        raise DataFileError(f"{where}, column {column!r}: output {output!r} of {text!r} is not "
+                            f"a snake_case name")
+    return (source, model, damped, output)
+
+
+def _note_words(c) -> str:
+    """The claim's note value with its unit, as a description quotes it."""
+    unit = "" if c.unit == "1" else (f" per {c.unit[2:]}" if c.unit.startswith("1/")
+                                      else f" {c.unit}")
+    return f"{c.note_display()}{unit}"
+
+
+def _statement(row: dict, where: str, claims: dict) -> Statement:
+    """One validated row of the statements file as a :class:`Statement`."""
+    key = row["key"]
+    if not _NAME.match(key):
+        raise DataFileError(f"{where}, column 'key': {key!r} is not a lower-case snake_case "
+                            f"name")
+    where = f"{where} (key {key!r})"
+    claim_id = row["claim_id"] or None
+    c = None
+    if claim_id is not None:
+        if claim_id not in claims:
+            raise DataFileError(f"{where}, column 'claim_id': {claim_id!r} is not an id of "
+                                f"claims.csv")
+        c = claims[claim_id]
+    unit = row["unit"]
+    if unit not in UNITS:
+        raise DataFileError(f"{where}, column 'unit': {unit!r} is not a known unit; known "
+                            f"units: {', '.join(sorted(UNITS))}")
+    if c is not None and UNITS.get(c.unit) != UNITS[unit]:
+        raise DataFileError(f"{where}, column 'unit': {unit!r} is not the unit of claim "
+                            f"{claim_id}, {c.unit!r}")
+    description = row["description"]
+    if not description:
+        raise DataFileError(f"{where}, column 'description': empty")
+    if _NOTE_FIELD in description:
+        if c is None:
+            raise DataFileError(f"{where}, column 'description': {_NOTE_FIELD} needs a claim "
+                                f"to take the note's value from")
+        description = description.replace(_NOTE_FIELD, _note_words(c))
+    if "{" in description or "}" in description:
+        raise DataFileError(f"{where}, column 'description': a brace other than the field "
+                            f"{_NOTE_FIELD}")
+    if not row["term"]:
+        raise DataFileError(f"{where}, column 'term': empty")
+    terms = (_term(row["term"], where, "term"),)
+    if row["minus_term"]:
+        terms += (_term(row["minus_term"], where, "minus_term"),)
+    group = row["group"]
+    if group not in GROUPS:
+        raise DataFileError(f"{where}, column 'group': {group!r} is not one of {GROUPS}")
+    if row["confidence"] not in CONFIDENCE_LEVELS:
+        raise DataFileError(f"{where}, column 'confidence': {row['confidence']!r} is not one "
+                            f"of {CONFIDENCE_LEVELS}")
+    if not row["page"]:
+        raise DataFileError(f"{where}, column 'page': empty provenance")
+    if c is not None:
+        for column in ("page", "confidence"):
+            if row[column] != getattr(c, column):
+                raise DataFileError(f"{where}, column {column!r}: {row[column]!r} differs from "
+                                    f"the {column} of claim {claim_id} in claims.csv, "
+                                    f"{getattr(c, column)!r}")
+    elif not row["note"]:
+        raise DataFileError(f"{where}, column 'note': a statement without a claim needs a "
+                            f"note saying where it comes from and how it is judged")
+    return Statement(key, claim_id, description, unit, terms, group)
+
+
+def load_statements(path: Path | str | None = None) -> tuple[Statement, ...]:
+    """Load and validate a statements file (default ``data/study_statements.csv``).
+
+    Parameters
+    ----------
+    path : path, optional
+        The CSV to read; its claim ids are looked up in the project's ``data/claims.csv``.
+
+    Returns
+    -------
+    tuple of Statement
+        In file order, descriptions with the claim's note value filled in.
+
+    Raises
+    ------
+    DataFileError
+        Naming the file, the line (as an editor shows it), the column and the allowed values:
+        a missing column, an empty or duplicate key, an unknown claim id, unit, group,
+        confidence, term source, model, damping or run output, a unit other than the claim's,
+        a page or confidence that differs from the claim's, a statement without claim or
+        note.
+    """
+    path = Path(path) if path is not None else DATA_DIR / STATEMENTS_FILE
+    claims = _claims()
+    out, seen = [], {}
+    for row in read_csv_rows(path, STATEMENT_COLUMNS):
+        where = f"{path.name}: line {row['_line']}"
+        statement = _statement(row, where, claims)
+        if statement.key in seen:
+            raise DataFileError(f"{where}, column 'key': duplicate of line "
+                                f"{seen[statement.key]} ({statement.key!r})")
+        seen[statement.key] = row["_line"]
+        out.append(statement)
+    return tuple(out)
+
+
+@functools.cache
+def statements() -> tuple[Statement, ...]:
+    """The study's statements of the note, one :class:`Statement` each (read once)."""
+    return load_statements()
+
+
+def __getattr__(name: str):
+    # ``STATEMENTS`` is read from data/ when first asked for, not at import
+    if name == "STATEMENTS":
+        return statements()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def claim(statement: Statement):

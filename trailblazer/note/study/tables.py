@@ -14,7 +14,7 @@ from trailblazer.note.data import DATA_DIR
 from trailblazer.note.study import afterbody
 from trailblazer.note.study.register import parameters, reading_value, register_rows
 from trailblazer.note.study.sensitivity import GEOMETRY_CLAIMS
-from trailblazer.note.study.statements import STATEMENTS
+from trailblazer.note.study.statements import statements
 
 __all__ = ["register_table", "antenna_table", "summary_table", "feasible_table",
            "tornado_rows", "register_digest", "geometry_sensitivity_table"]
@@ -58,7 +58,7 @@ def antenna_table() -> pd.DataFrame:
 def summary_table(result: dict) -> pd.DataFrame:
     """Per stated output: claim, note, accepted interval, our range, primary value, verdicts."""
     rows = []
-    for s in STATEMENTS:
+    for s in statements():
         e = result["summary"][s.key]
         lo, hi = e["accepted_interval"]
         rows.append({
