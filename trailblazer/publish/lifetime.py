@@ -28,7 +28,7 @@ import time
 
 __all__ = ["PR_SET_PDEATHSIG", "POLL_S", "set_parent_death_signal", "parent_death_preexec",
            "watch_parent", "end_with_parent", "pool_worker_initializer",
-           "end_children_and_exit"]
+           "end_children_and_exit", "kill_and_wait"]
 
 #: ``PR_SET_PDEATHSIG`` of ``<linux/prctl.h>``.
 PR_SET_PDEATHSIG = 1
@@ -70,18 +70,25 @@ def parent_death_preexec(signum: int = signal.SIGKILL):
     return preexec
 
 
+def kill_and_wait(processes, timeout_s: float = 3.0) -> None:
+    """SIGKILL each ``psutil.Process`` of ``processes`` (gone ones skipped), then wait for
+    them, at most ``timeout_s`` seconds."""
+    import psutil
+
+    for process in processes:
+        try:
+            process.kill()
+        except psutil.NoSuchProcess:
+            pass
+    psutil.wait_procs(processes, timeout=timeout_s)
+
+
 def end_children_and_exit(code: int = 3) -> None:
     """Kill every descendant of this process (psutil), then leave with ``code``."""
     try:
         import psutil
 
-        children = psutil.Process().children(recursive=True)
-        for child in children:
-            try:
-                child.kill()
-            except psutil.NoSuchProcess:
-                pass
-        psutil.wait_procs(children, timeout=3)
+        kill_and_wait(psutil.Process().children(recursive=True))
     finally:
         os._exit(code)
 

@@ -181,12 +181,7 @@ def _end_process_trees(processes: list[subprocess.Popen]) -> None:
         except psutil.NoSuchProcess:
             pass
     _, alive = psutil.wait_procs([*descendants, *roots], timeout=3)
-    for proc in alive:
-        try:
-            proc.kill()
-        except psutil.NoSuchProcess:
-            pass
-    psutil.wait_procs(alive, timeout=3)
+    lifetime.kill_and_wait(alive)
     for process in processes:
         try:
             process.wait(timeout=1)
