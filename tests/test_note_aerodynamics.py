@@ -8,7 +8,16 @@ import pytest
 from trailblazer.aero import panel
 from trailblazer.aero.newtonian import PressureLaw, sphere_cone_coefficients
 from trailblazer.note import bodies, conditions
-from trailblazer.note.aerodynamics import PanelSweep, air_extras, body_alone_summary, panel_summary
+from trailblazer.note.aerodynamics import (
+    PanelSweep,
+    air_extras,
+    body_alone_summary,
+    ca_order_angles_deg,
+    model_results,
+    ordering_in_words,
+    panel_summary,
+    prose_values,
+)
 
 AIR_TEST = conditions.medium("air")
 AIR = PressureLaw.note(AIR_TEST.mach, AIR_TEST.gamma)
@@ -73,3 +82,42 @@ def test_panel_summary_body_is_close_to_the_exact_theory():
         float(exact.alpha_deg[np.argmax(exact.CN)]), abs=3.0)
     assert pan["cn_max_increase_percent_nozzle_antenna"] == pytest.approx(
         100 * (pan["nozzle_antenna"]["cn_max"] / pan["body"]["cn_max"] - 1))
+
+
+def test_ordering_in_words_keeps_ties_and_order():
+    assert ordering_in_words("body=nozzle>nozzle_antenna") == (
+        "body alone = with nozzle > with nozzle and antenna")
+    assert ordering_in_words("nozzle_antenna>body>nozzle") == (
+        "with nozzle and antenna > body alone > with nozzle")
+
+
+def test_model_results_quote_the_slope_and_share_the_onset_between_gases():
+    model = "model2"
+    body, xm = bodies.body(model), bodies.moment_center_x(model)
+    helium_test = conditions.medium("helium")
+    laws = {"air": AIR, "helium": PressureLaw.note(helium_test.mach, helium_test.gamma)}
+    grids = {"air": np.linspace(0.0, 180.0, 361), "helium": np.linspace(0.0, 56.0, 113)}
+    tables = {k: sphere_cone_coefficients(body, grids[k], law=laws[k], moment_center_x=xm)
+              for k in laws}
+    near = {k: sphere_cone_coefficients(body, [0.0, 0.01, 0.02], law=laws[k],
+                                        moment_center_x=xm) for k in laws}
+    entry = model_results(model, laws, tables, near, _sweep(model), onset_limit_deg=20.0,
+                          onset_mesh_deg=21.0, mesh_label="24x12", n_alpha_plotted=37)
+    # Newtonian shadowing is geometric: helium gets the air onset, on the mesh and in the limit
+    assert entry["helium"]["panel"]["antenna_onset_alpha_deg"] == 20.0
+    assert entry["helium"]["panel"]["antenna_onset_alpha_deg_mesh"] == 21.0
+    # Independent: the CN slope at 0 deg by a one-sided difference of the exact theory
+    d = sphere_cone_coefficients(body, [0.0, 0.5], law=AIR, moment_center_x=xm)
+    values = prose_values(entry)
+    assert values["cn_slope"] == pytest.approx(float(d.CN[1]) / np.radians(0.5), rel=2e-3)
+    # the helium grid stops at 56 deg: no interior maximum there, one in air
+    assert entry["helium"]["alpha_cn_max_deg"] is None and values["alpha_cn_max"] > 56.0
+    assert values["antenna_onset"] == 20.0 and values["antenna_onset_mesh"] == 21.0
+    # the |CA| ordering near 180 deg, in the words of the notebook's text
+    for a_end in ca_order_angles_deg():
+        order = entry["panel"][f"abs_ca_order_at_{a_end:g}"]
+        assert values[f"ca_order_{a_end:g}"] == ordering_in_words(order)
+    # from the start of the neutral range to 180 deg only the flat base is wetted: Cm = 0
+    beyond = tables["air"].alpha_deg >= values["neutral_start"]
+    assert 150.0 < values["neutral_start"] < 180.0
+    assert np.abs(tables["air"].Cm[beyond]).max() < 1e-9

@@ -9,8 +9,10 @@ Two sources, both Newtonian:
   180 deg and the antenna onset.
 
 :func:`body_alone_summary` and :func:`panel_summary` return the dicts that notebook 07 saves
-as its results (the keys the claims register points at); :class:`PanelSweep` caches the
-panel coefficients so that the searches and the plotted curves share their points.
+as its results (the keys the claims register points at), :func:`model_results` puts them
+together for one model and :func:`prose_values` picks the numbers its text quotes;
+:class:`PanelSweep` caches the panel coefficients so that the searches and the plotted curves
+share their points.
 """
 
 from __future__ import annotations
@@ -36,7 +38,8 @@ from trailblazer.note import bodies, conditions
 
 __all__ = ["CONFIGURATIONS", "SCAN_STEP_DEG", "CA_TIE_RTOL", "EFFECT_THRESHOLD", "PanelSweep",
            "ca_order_angles_deg",
-           "body_alone_summary", "air_extras", "panel_summary"]
+           "body_alone_summary", "air_extras", "panel_summary", "model_results",
+           "ORDER_WORDS", "ordering_in_words", "prose_values"]
 
 CONFIGURATIONS = bodies.CONFIGURATIONS
 #: Bracket of the maximum-CN searches, deg (the maxima lie near 75-90 deg, p. 7).
@@ -231,3 +234,103 @@ def panel_summary(sweep: PanelSweep, law: PressureLaw, *, onset_limit_deg: float
         q: float(np.max(np.abs(sweep.curve("body", q)(alpha_scan) - exact[q])))
         for q in ("CN", "CA", "Cm")}
     return pan
+
+
+def model_results(model: str, laws: dict, tables: dict, near_zero: dict, sweep: PanelSweep, *,
+                  onset_limit_deg: float, onset_mesh_deg: float, mesh_label: str,
+                  n_alpha_plotted: int) -> dict:
+    """Notebook 07's results of one model: body alone in air and helium, panel method in air.
+
+    Parameters
+    ----------
+    model : {"model1", "model2"}
+    laws : dict
+        ``{"air": PressureLaw, "helium": PressureLaw}``, the note's laws of the two media.
+    tables, near_zero : dict
+        medium -> the exact theory on the medium's angle grid, and at 0, 0.01 and 0.02 deg
+        (see :func:`body_alone_summary`).
+    sweep : PanelSweep
+        The model's panel coefficients in air.
+    onset_limit_deg, onset_mesh_deg : float
+        Antenna onset: zero-facet-size limit and first loaded facet on the mesh, deg.
+    mesh_label : str
+        ``"n_around x n_along"`` of the mesh.
+    n_alpha_plotted : int
+        Angles of the plotted panel sweep.
+
+    Returns
+    -------
+    dict
+        ``air`` (:func:`body_alone_summary` with the maximum searched, and
+        :func:`air_extras`), ``helium`` (the summary on its grid, plus a ``panel`` entry: the
+        helium onset is the air onset, since Newtonian shadowing is geometric and the gas
+        enters only through Cp,max) and ``panel`` (:func:`panel_summary` with this module's
+        scan step, effect threshold and tie tolerance).
+    """
+    entry = {
+        "air": body_alone_summary(model, laws["air"], tables["air"], near_zero["air"],
+                                  search=True, scan_step_deg=SCAN_STEP_DEG),
+        "helium": body_alone_summary(model, laws["helium"], tables["helium"],
+                                     near_zero["helium"], search=False,
+                                     scan_step_deg=SCAN_STEP_DEG),
+    }
+    entry["air"].update(air_extras(model, tables["air"]))
+    entry["panel"] = panel_summary(
+        sweep, laws["air"], onset_limit_deg=onset_limit_deg, onset_mesh_deg=onset_mesh_deg,
+        mesh_label=mesh_label, n_alpha_plotted=n_alpha_plotted, scan_step_deg=SCAN_STEP_DEG,
+        effect_threshold=EFFECT_THRESHOLD, ca_tie_rtol=CA_TIE_RTOL)
+    entry["helium"]["panel"] = {"antenna_onset_alpha_deg": onset_limit_deg,
+                                "antenna_onset_alpha_deg_mesh": onset_mesh_deg,
+                                "onset_equals_air": True}
+    return entry
+
+
+#: The configurations as the text of notebook 07 names them in the ``|CA|`` orderings.
+ORDER_WORDS = {"body": "body alone", "nozzle": "with nozzle",
+               "nozzle_antenna": "with nozzle and antenna"}
+
+
+def ordering_in_words(order: str) -> str:
+    """An ordering such as ``"body=nozzle>nozzle_antenna"`` in words (:data:`ORDER_WORDS`).
+
+    ``>`` and ``=`` (a tie) become ``" > "`` and ``" = "``:
+    ``"body alone = with nozzle > with nozzle and antenna"``.
+    """
+    return " > ".join(" = ".join(ORDER_WORDS[n] for n in tie.split("="))
+                      for tie in order.split(">"))
+
+
+def prose_values(entry: dict) -> dict:
+    """The numbers of one model's results that notebook 07's text quotes.
+
+    Parameters
+    ----------
+    entry : dict
+        :func:`model_results` of the model.
+
+    Returns
+    -------
+    dict
+        name -> value; the notebook glues each as ``<model>_<name>``: slopes at alpha = 0
+        (per rad), centre of pressure (base diameters), maximum CN and its angle (deg), CA at
+        0, the panel method's CN-max increase (%) and maxima, the antenna onsets (deg), the
+        ``|CA|`` orderings in words (``ca_order_<angle>``), the afterbody effect onsets and
+        the start of the neutral range near 180 deg (deg).
+    """
+    air, pan = entry["air"], entry["panel"]
+    values = {
+        "cn_slope": air["cn_slope_per_rad"], "cm_slope": air["cm_slope_per_rad"],
+        "xcp0": air["xcp_over_diameter_alpha0"], "alpha_cn_max": air["alpha_cn_max_deg"],
+        "cn_max": air["cn_max"], "ca0": air["ca_alpha0"],
+        "panel_increase": pan["cn_max_increase_percent_nozzle_antenna"],
+        "panel_alpha_max_na": pan["nozzle_antenna"]["alpha_cn_max_deg"],
+        "panel_alpha_max_body": pan["body"]["alpha_cn_max_deg"],
+        "antenna_onset": pan["antenna_onset_alpha_deg"],
+        "antenna_onset_mesh": pan["antenna_onset_alpha_deg_mesh"],
+    }
+    for a_end in ca_order_angles_deg():
+        values[f"ca_order_{a_end:g}"] = ordering_in_words(pan[f"abs_ca_order_at_{a_end:g}"])
+    values["cn_effect_onset"] = pan["cn_afterbody_effect_onset_alpha_deg"]
+    values["ca_effect_onset"] = pan["ca_afterbody_effect_onset_alpha_deg"]
+    values["neutral_start"] = air["neutral_trim_ranges_deg"][0][0]
+    return values
