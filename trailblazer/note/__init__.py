@@ -9,6 +9,7 @@ Everything that knows the note lives here; the general layers below (``flow``, `
 - :mod:`~trailblazer.note.fig4`: the schlieren programme of Fig. 4
 - :mod:`~trailblazer.note.law_study`: how far other pressure laws move the theory toward the
   note's stated trends (notebook 07c)
+- :mod:`~trailblazer.note.panel_study`: the panel method's convergence study (notebook 07b)
 - :mod:`~trailblazer.note.plots`: drawing Figs. 5-8 and the panel-convergence figures
   (notebooks 07, 07b)
 - :mod:`~trailblazer.note.reentry`: the motion study of pp. 8-9 (Table I, Figs. 9-11)
