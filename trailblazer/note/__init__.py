@@ -13,6 +13,7 @@ Everything that knows the note lives here; the general layers below (``flow``, `
 - :mod:`~trailblazer.note.plots`: drawing Figs. 5-8 and the panel-convergence figures
   (notebooks 07, 07b)
 - :mod:`~trailblazer.note.reentry`: the motion study of pp. 8-9 (Table I, Figs. 9-11)
+- :mod:`~trailblazer.note.motion_plots`: drawing Figs. 9-11 (notebook 08)
 - :mod:`~trailblazer.note.flight`: flight conditions along a reentry run (ARDC 1959)
 - :mod:`~trailblazer.note.claims`: the register of the note's statements and the scorecard
 """

@@ -27,11 +27,17 @@ from trailblazer.geometry.mesh import revolve
 from trailblazer.geometry.shapes import Configuration
 from trailblazer.motion import rigidbody
 from trailblazer.motion.aero import AxisymmetricTableAero
-from trailblazer.motion.envelope import dense_envelope, non_oscillating_tail, yaw_envelope
+from trailblazer.motion.envelope import (
+    dense_envelope,
+    non_oscillating_tail,
+    summary,
+    yaw_envelope,
+)
 from trailblazer.motion.integrate import (
     InitialState,
     IntegratorSettings,
     Simulation,
+    SimulationError,
     euler_for_flight_path,
     initial_state_vector,
     simulate,
@@ -67,6 +73,9 @@ __all__ = [
     "envelope_figure_rows",
     "gyroscopic_balance",
     "envelope_ends",
+    "engine_stop",
+    "sensitivity_row",
+    "run_results",
 ]
 
 MODELS = ("model1", "model2")
@@ -619,3 +628,70 @@ if __name__ == "__main__":  # python -m trailblazer.note.reentry [DIRECTORY]: re
     for name, text in scenario_files().items():
         (folder / name).write_text(text)
         print(f"wrote {folder / name}")
+
+
+def engine_stop(exc: BaseException) -> bool:
+    """True for the engine's own stops: a :class:`~trailblazer.motion.integrate.SimulationError`
+    guard, or a total angle beyond the aerodynamic table (a ``ValueError`` saying so)."""
+    return isinstance(exc, SimulationError) or (
+        isinstance(exc, ValueError) and "above the aerodynamic table" in str(exc))
+
+
+def sensitivity_row(model: str, variant: str, fly) -> dict:
+    """One row of the sensitivity table of notebook 08: the envelope at 80 000 ft of one run.
+
+    Parameters
+    ----------
+    model : {"model1", "model2"}
+    variant : str
+        What the run changes (the row's label).
+    fly : callable
+        ``fly()`` -> the run's time history (:func:`run_case`, or a run already flown).
+
+    Returns
+    -------
+    dict
+        ``model``, ``variant``, ``envelope_max_deg_80kft`` and ``envelope_min_deg_80kft``
+        (deg), ``max_total_alpha_deg`` (deg) and ``status``: ``"ok"``, or for a run the engine
+        stopped (:func:`engine_stop`: a guard, or the 30 deg table limit) NaN values and
+        ``"stopped: <reason>"`` cut to 120 characters. Any other error is raised.
+    """
+    try:
+        s = summary(fly())
+    except (SimulationError, ValueError) as exc:
+        if not engine_stop(exc):
+            raise
+        return {"model": model, "variant": variant, "envelope_max_deg_80kft": np.nan,
+                "envelope_min_deg_80kft": np.nan, "max_total_alpha_deg": np.nan,
+                "status": f"stopped: {exc}"[:120]}
+    return {"model": model, "variant": variant,
+            "envelope_max_deg_80kft": s["envelope_max_deg_at"],
+            "envelope_min_deg_80kft": s["envelope_min_deg_at"],
+            "max_total_alpha_deg": s["max_total_alpha_deg"], "status": "ok"}
+
+
+#: Result names of notebook 08 that read a summary key of another name (the envelope at the
+#: altitude of :func:`trailblazer.motion.envelope.summary`, 80 000 ft).
+RESULT_SOURCES = {"envelope_max_deg_80kft": "envelope_max_deg_at",
+                  "envelope_min_deg_80kft": "envelope_min_deg_at"}
+
+
+def run_results(run_summary: dict, names) -> dict:
+    """The named results of one run from its summary, in the order given.
+
+    Parameters
+    ----------
+    run_summary : dict
+        The run's :func:`trailblazer.motion.envelope.summary`, with the neck keys of notebook
+        08 (:func:`trailblazer.note.flight.envelope_neck`).
+    names : sequence of str
+        Result names; ``envelope_max_deg_80kft`` and ``envelope_min_deg_80kft`` read
+        ``envelope_max_deg_at`` and ``envelope_min_deg_at`` (:data:`RESULT_SOURCES`), every
+        other name the summary key of that name.
+
+    Returns
+    -------
+    dict
+    """
+    return {name: run_summary[RESULT_SOURCES.get(name, name)] for name in names}
+
