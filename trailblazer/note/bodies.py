@@ -49,6 +49,7 @@ __all__ = [
     "moment_center_x",
     "moment_center_body_diameters",
     "implied_full_scale_diameter_in",
+    "full_scale_geometry",
     "AFTERBODY_KEYS",
     "afterbody_rows",
 ]
@@ -260,6 +261,45 @@ def implied_full_scale_diameter_in(callout_in: float, model: str, scale: str, wh
     per_diameter = {"length": ref.length / ref.base_diameter, "base_diameter": 1.0,
                     "cg": moment_center_body_diameters(model)}[what]
     return callout_in / per_diameter / factor
+
+
+def full_scale_geometry(model: str) -> dict:
+    """Full-scale proportions, c.g. and base area of ``model``, at both base diameters.
+
+    The base diameter is an assumption (``full_scale_base_diameter_in`` of
+    ``data/models.csv``); the rival reading ``alternative_full_scale_base_diameter_in`` is
+    given beside it for the sensitivity of notebook 02. The c.g. is Table I's, in body
+    diameters aft of the nose (:func:`moment_center_body_diameters`).
+
+    Parameters
+    ----------
+    model : {"model1", "model2"}
+
+    Returns
+    -------
+    dict
+        ``length_over_base_diameter``, ``nose_radius_over_base_radius``,
+        ``tangency_x_over_base_diameter``, ``cg_over_length``, ``cg_over_diameter`` (1);
+        ``length_ft``, ``cg_ft``, ``full_scale_base_diameter_ft`` (ft);
+        ``full_scale_base_area_ft2`` (ft^2); ``cg_ft_alternative_diameter`` (ft) and
+        ``full_scale_base_area_ft2_alternative_diameter`` (ft^2) at the rival diameter.
+    """
+    b = body(model)
+    d_alt = _models()["alternative_full_scale_base_diameter_in"]
+    return {
+        "length_over_base_diameter": b.length / b.base_diameter,
+        "nose_radius_over_base_radius": b.nose_radius / b.base_radius,
+        "tangency_x_over_base_diameter": b.tangency_x / b.base_diameter,
+        "length_ft": b.length,
+        "cg_over_length": moment_center_x(model) / b.length,
+        "cg_over_diameter": moment_center_x(model) / b.base_diameter,
+        "cg_ft": moment_center_x(model),
+        "cg_ft_alternative_diameter": moment_center_x(model, base_diameter_in=d_alt),
+        "full_scale_base_diameter_ft": b.base_diameter,
+        "full_scale_base_area_ft2": b.base_area,
+        "full_scale_base_area_ft2_alternative_diameter":
+            body(model, base_diameter_in=d_alt).base_area,
+    }
 
 
 def configuration_mesh(model: str, configuration_name: str = "body", n_around: int = 96,

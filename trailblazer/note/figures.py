@@ -1,0 +1,180 @@
+"""Drawing helpers for the note's figures: the model drawings, the renderings, Fig. 4 panels.
+
+The notebooks draw the computed counterparts of the note's lost figures; the drawing code
+that is more than a few lines, or that two figures share, lives here so that each notebook
+cell does one thing. Every function draws on a matplotlib axis it is given (matplotlib is
+imported inside the functions, so importing this module does not load it) and returns the
+numbers it drew, so a test can check them against the geometry. Lengths are those of the
+objects drawn: inches for the wind-tunnel models of Figs. 1 and 2, ft for the full-scale
+meshes of Fig. 3, body diameters for Fig. 4.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from trailblazer.note import bodies
+
+__all__ = ["NOTE_COLOR", "CALLOUT_READINGS", "dimension_line", "model_drawing"]
+
+#: Colour of the note's surviving callouts beside our computed dimensions (Figs. 1 and 2).
+NOTE_COLOR = "purple"
+
+#: Surviving callouts (``data/figure_callouts.csv``) drawn beside the computed dimension
+#: they are read as; the reading is ours (notebook 02 tabulates the diameter each implies).
+CALLOUT_READINGS = {"fig01a.c1531": "cg", "fig01c.c1327": "cg", "fig01c.c2692": "length",
+                    "fig02a.c5221": "length", "fig02c.c1986": "base_diameter"}
+
+#: Panel letter of each sting mount in Figs. 1 and 2: (a) rear, (b) side, (c) nose.
+PANEL_LETTER = {"rear": "a", "side": "b", "nose": "c"}
+
+
+def dimension_line(ax, p0, p1, text, offset=(0.0, 0.0), note=None, note_offset=(0.0, 0.0),
+                   **kw):
+    """Draw a dimension line with arrows from ``p0`` to ``p1``, labelled at its middle.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    p0, p1 : (float, float)
+        Ends of the line, in data units (inches for the model drawings).
+    text : str
+        Our computed value, written at the middle of the line plus ``offset``.
+    note : float, optional
+        The note's surviving callout read as this dimension, written in :data:`NOTE_COLOR`
+        at ``note_offset`` from the label (three decimals, as the drawings print them).
+    **kw
+        Passed to both texts (e.g. ``rotation``).
+
+    Returns
+    -------
+    (float, float)
+        Where the label is written, data units.
+    """
+    ax.annotate("", p0, p1, arrowprops=dict(arrowstyle="<->", lw=0.7, color="0.2"))
+    mid = (0.5 * (p0[0] + p1[0]) + offset[0], 0.5 * (p0[1] + p1[1]) + offset[1])
+    ax.text(*mid, text, ha="center", va="center", fontsize=7,
+            bbox=dict(fc="white", ec="none", pad=0.5), **kw)
+    if note is not None:
+        ax.text(mid[0] + note_offset[0], mid[1] + note_offset[1], f"note: {note:.3f}",
+                ha="center", va="center", fontsize=6.5, color=NOTE_COLOR, style="italic",
+                bbox=dict(fc="white", ec="none", pad=0.3), **kw)
+    return mid
+
+
+def _draw_sting(ax, model, mount, length, big_r, xcg, w):
+    """The schematic sting of one mount (their dimensions are lost); returns where the base
+    diameter is dimensioned, inches from the nose tip."""
+    import matplotlib.pyplot as plt
+
+    sting = dict(fc="0.6", ec="k", lw=0.6, zorder=3)
+    if mount == "rear":
+        ax.add_patch(plt.Rectangle((length, -w), 0.45 * length, 2 * w, **sting))
+        ax.text(1.25 * length, -w - 0.08 * big_r, "sting", fontsize=6, ha="center", va="top")
+        return 1.55 * length  # beyond the sting's end, so the sting crosses nothing
+    if mount == "side":
+        ax.add_patch(plt.Rectangle((xcg - w, -1.6 * big_r), 2 * w, 1.6 * big_r - 0.3 * big_r,
+                                   **sting))
+        ax.text(xcg + 1.3 * w, -1.5 * big_r, "sting", fontsize=6, va="center")
+        return 1.08 * length
+    tilt = 0.0 if model == "model1" else np.radians(bodies.MODEL2.half_angle_deg)
+    ell = 0.55 * length
+    cx, cy = -ell * np.cos(tilt), -ell * np.sin(tilt)
+    ax.add_patch(plt.Polygon([(0, -w), (0, w), (cx - w * np.sin(tilt), cy + w),
+                              (cx, cy - w)], closed=True, **sting))
+    # Fig. 1(c)/2(c): "portion of body removed to provide clearance for 180 deg sting
+    # mount"; its size is lost, so the cut-away is drawn schematically (hatched).
+    ax.add_patch(plt.Rectangle((0.0, -1.6 * w), 0.18 * length, 3.2 * w, fc="white",
+                               ec="k", lw=0.5, hatch="////", zorder=3))
+    ax.annotate("portion of body removed for the\n180-deg sting mount (size lost)",
+                (0.12 * length, -1.6 * w), (-0.62 * length, -0.95 * big_r), fontsize=6,
+                arrowprops=dict(arrowstyle="->", lw=0.5))
+    if not tilt:
+        ax.text(-0.45 * length, w + 0.05 * big_r, "sting", fontsize=6, ha="center")
+    else:
+        ax.plot([0, 1.2 * cx], [0, 0], "k-.", lw=0.5)
+        ax.text(0.95 * cx, 0.3 * big_r, "sting 9.00 deg off\nnose centre line", fontsize=6,
+                ha="center")
+    return 1.08 * length
+
+
+def model_drawing(ax, model, scale, mount, number, callouts):
+    """Dimensioned side view of one wind-tunnel model with a schematic sting (Figs. 1, 2).
+
+    The outline, length, c.g. (Table I, body diameters aft of the nose), base diameter,
+    nose radius and sphere-cone tangency are computed from :func:`~trailblazer.note.bodies.body`
+    at the model scale, in inches; beside a dimension stands the surviving callout of the
+    note's drawing read as it (:data:`CALLOUT_READINGS`), and the panel's other surviving
+    callouts are listed.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    model : {"model1", "model2"}
+    scale : {"0.117", "0.102"}
+        Wind-tunnel scale of the panel (p. 4).
+    mount : {"rear", "side", "nose"}
+        Sting mount of the panel: (a), (b) and (c) of the figure.
+    number : {"01", "02"}
+        The figure's number, which names its callouts (``fig01a.c1531`` ...).
+    callouts : dict
+        ``data/figure_callouts.csv`` by key (:func:`~trailblazer.note.data.load_values`),
+        inches.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The outline drawn: columns ``model``, ``scale``, ``mount``, ``x_in`` (from the nose
+        tip) and ``r_in`` (radius), inches.
+    """
+    b = bodies.body(model, scale)
+    x, r = b.profile(80)
+    big_r, length, rn = b.base_radius, b.length, b.nose_radius
+    xcg = bodies.moment_center_x(model, scale)
+    prefix = f"fig{number}{PANEL_LETTER[mount]}."
+    panel = {k: v for k, v in callouts.items() if k.startswith(prefix) and ".c" in k}
+    note = {what: panel[k] for k, what in CALLOUT_READINGS.items() if k in panel}
+    others = [v for k, v in panel.items() if k not in CALLOUT_READINGS]
+    ax.fill(np.r_[x, x[::-1]], np.r_[r, -r[::-1]], fc="0.88", ec="k", lw=1.0, zorder=2)
+    x_diameter = _draw_sting(ax, model, mount, length, big_r, xcg, 0.09 * b.base_diameter)
+    # centre line and c.g.
+    ax.plot([-0.1 * length, 1.1 * length], [0, 0], "k-.", lw=0.4, zorder=4)
+    ax.plot(xcg, 0, marker="$\\oplus$", ms=10, color="k", zorder=5)
+    # length above the body, c.g. between it and the body (both clear of every sting)
+    dimension_line(ax, (0, 1.55 * big_r), (length, 1.55 * big_r), f"{length:.3f}",
+                   note=note.get("length"), note_offset=(0, 0.2 * big_r))
+    ax.plot([0, 0], [0, 1.6 * big_r], "k", lw=0.3)
+    ax.plot([length, length], [big_r, 1.6 * big_r], "k", lw=0.3)
+    dimension_line(ax, (0, 1.2 * big_r), (xcg, 1.2 * big_r), f"c.g. {xcg:.3f}",
+                   note=note.get("cg"), note_offset=(0, -0.17 * big_r))
+    ax.plot([xcg, xcg], [0, 1.25 * big_r], "k", lw=0.3, zorder=4)
+    # base diameter, with extension lines from the base corners when it stands off the base
+    if x_diameter > 1.1 * length:
+        for y in (big_r, -big_r):
+            ax.plot([length, x_diameter + 0.03 * length], [y, y], "k", lw=0.3)
+    dimension_line(ax, (x_diameter, -big_r), (x_diameter, big_r), f"{b.base_diameter:.3f}",
+                   note=note.get("base_diameter"), note_offset=(0.12 * length, 0),
+                   rotation=90)
+    a = np.radians(135)
+    ax.annotate(f"R {rn:.3f}", (rn + rn * np.cos(a), rn * np.sin(a)),
+                (-0.3 * length, 0.95 * big_r), fontsize=7,
+                arrowprops=dict(arrowstyle="->", lw=0.6))
+    # sphere-cone tangency: a dotted line through the body, labelled below it
+    ax.plot([b.tangency_x] * 2, [b.tangency_radius, -1.12 * big_r], "k:", lw=0.5, zorder=4)
+    ax.text(b.tangency_x, -1.15 * big_r, f"tangency x = {b.tangency_x:.3f}", fontsize=6,
+            ha="right" if mount == "side" else "left", va="top")
+    ax.text(0.72 * length, 0.86 * big_r, "9.00 deg", fontsize=6, zorder=4)
+    style = dict(transform=ax.transAxes, fontsize=6, color=NOTE_COLOR, style="italic",
+                 va="bottom", ha="left")
+    if others:
+        ax.text(1.02, 0.02, "other surviving callouts\n(meaning lost):\n"
+                + ", ".join(f"{v:.3f}" for v in others), **style)
+    elif not panel:
+        ax.text(1.02, 0.02, "no callout of this\npanel survives", **style)
+    ax.set_aspect("equal")
+    ax.set_xlim(-0.7 * length, 1.72 * length)
+    ax.set_ylim(-1.75 * big_r, 1.95 * big_r)
+    ax.axis("off")
+    return pd.DataFrame({"model": model, "scale": scale, "mount": mount,
+                         "x_in": x, "r_in": r})
