@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import matplotlib
 
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from trailblazer.note import figures  # noqa: E402
+from trailblazer.note import bodies, figures  # noqa: E402
 from trailblazer.note.data import load_values  # noqa: E402
 
 
@@ -57,3 +60,35 @@ def test_model_drawing_writes_the_surviving_callout_beside_its_dimension(ax):
     callouts = load_values("figure_callouts")
     figures.model_drawing(ax, "model1", "0.117", "rear", "01", callouts)
     assert f"note: {callouts['fig01a.c1531']:.3f}" in _texts(ax)
+
+
+def test_projection_keeps_lengths_and_depth_points_at_the_viewer():
+    # The screen frame is orthonormal: a unit vector along each body axis keeps its length
+    # over the three screen components, and the three are mutually orthogonal.
+    sx, sy, depth = figures.project(np.eye(3))
+    frame = np.stack([sx, sy, depth])
+    assert frame @ frame.T == pytest.approx(np.eye(3), abs=1e-12)
+    # the viewer is beside the body (-y), slightly ahead (-x) and above (+z)
+    assert depth[1] < 0 and depth[0] < 0 and depth[2] > 0
+
+
+def test_view_limits_of_a_segment_and_the_scale_bar_length(ax):
+    # Two points one foot apart along the screen's right-hand axis: the screen extent is 1 ft,
+    # padded by the margin times that extent on each side.
+    right, _, _ = figures.project(np.eye(3))
+    points = np.stack([np.zeros(3), right])   # the screen-right direction in body axes
+    mesh = SimpleNamespace(vertices=points)
+    (x0, x1), (y0, y1) = figures.view_limits([mesh], margin=0.1)
+    assert x1 - x0 == pytest.approx(1.2, rel=1e-12)
+    assert y1 - y0 == pytest.approx(0.2, abs=1e-12)
+    left, end = figures.scale_bar(ax, ((x0, x1), (y0, y1)), length_ft=1.0)
+    assert end - left == pytest.approx(1.0) and left == pytest.approx(x0 + 0.048)
+
+
+def test_rendering_of_a_closed_body_draws_about_half_its_faces(ax):
+    # A closed convex mesh seen from any direction shows the faces whose normal points at
+    # the viewer: about half of them.
+    mesh = bodies.configuration_mesh("model1", "body", 48, 24)
+    drawn = figures.render_mesh(ax, mesh, "body", figures.view_limits([mesh]))
+    assert 0.4 < drawn / len(mesh.faces) < 0.6
+    assert len(ax.collections) == 1 and ax.get_title() == "body"

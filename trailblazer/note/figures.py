@@ -16,7 +16,8 @@ import pandas as pd
 
 from trailblazer.note import bodies
 
-__all__ = ["NOTE_COLOR", "CALLOUT_READINGS", "dimension_line", "model_drawing"]
+__all__ = ["NOTE_COLOR", "CALLOUT_READINGS", "dimension_line", "model_drawing", "MESH_TONES",
+           "project", "view_limits", "render_mesh", "scale_bar"]
 
 #: Colour of the note's surviving callouts beside our computed dimensions (Figs. 1 and 2).
 NOTE_COLOR = "purple"
@@ -178,3 +179,122 @@ def model_drawing(ax, model, scale, mount, number, callouts):
     ax.axis("off")
     return pd.DataFrame({"model": model, "scale": scale, "mount": mount,
                          "x_in": x, "r_in": r})
+
+
+# Fig. 3: orthographic view from beside, slightly ahead of and above the body, so the blunt
+# nose shows and the afterbodies stand out behind the base; light from above the viewer.
+_TOWARD_VIEWER = np.array([-0.35, -0.85, 0.40])
+_TOWARD_VIEWER /= np.linalg.norm(_TOWARD_VIEWER)
+_SCREEN_RIGHT = np.cross([0.0, 0.0, 1.0], _TOWARD_VIEWER)
+_SCREEN_RIGHT /= np.linalg.norm(_SCREEN_RIGHT)
+_SCREEN_UP = np.cross(_TOWARD_VIEWER, _SCREEN_RIGHT)
+_LIGHT = _TOWARD_VIEWER + np.array([-0.3, -0.2, 0.9])
+_LIGHT /= np.linalg.norm(_LIGHT)
+
+#: Grey tone (RGB) of each mesh component in the renderings of Fig. 3.
+MESH_TONES = {"nose": (0.74, 0.75, 0.78), "cone": (0.74, 0.75, 0.78),
+              "base": (0.62, 0.63, 0.66), "nozzle": (0.42, 0.42, 0.44),
+              "antenna": (0.86, 0.87, 0.90)}
+
+
+def project(points):
+    """Screen coordinates and depth toward the viewer of 3-D points, Fig. 3's view.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3)
+        Points in body axes, ft.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+        Right and up on the screen, and depth toward the viewer, ft (an orthonormal frame,
+        so lengths are kept).
+    """
+    points = np.asarray(points, dtype=float)
+    return points @ _SCREEN_RIGHT, points @ _SCREEN_UP, points @ _TOWARD_VIEWER
+
+
+def view_limits(meshes, margin=0.06):
+    """Common screen limits of a set of meshes, so that every panel has one scale.
+
+    Parameters
+    ----------
+    meshes : iterable of trailblazer.geometry.mesh.TriMesh
+    margin : float
+        Padding on every side, as a fraction of the larger screen extent.
+
+    Returns
+    -------
+    ((float, float), (float, float))
+        ``(x_min, x_max), (y_min, y_max)`` on the screen, in the meshes' unit (ft).
+    """
+    pts = np.concatenate([m.vertices for m in meshes])
+    sx, sy, _ = project(pts)
+    pad = margin * max(np.ptp(sx), np.ptp(sy))
+    return (sx.min() - pad, sx.max() + pad), (sy.min() - pad, sy.max() + pad)
+
+
+def render_mesh(ax, mesh, title, limits):
+    """Shaded orthographic rendering of a closed mesh: back faces culled, far faces first.
+
+    Each face is shaded by its component's :data:`MESH_TONES` tone times a Lambert factor
+    of the light from above the viewer.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    mesh : trailblazer.geometry.mesh.TriMesh
+        With ``component`` names among the keys of :data:`MESH_TONES`.
+    title : str
+    limits : ((float, float), (float, float))
+        Screen limits, from :func:`view_limits`.
+
+    Returns
+    -------
+    int
+        The number of faces drawn (those facing the viewer).
+    """
+    from matplotlib.collections import PolyCollection
+
+    front = mesh.normals @ _TOWARD_VIEWER > 0.0
+    tris = mesh.vertices[mesh.faces][front]
+    sx, sy, depth = project(tris.reshape(-1, 3))
+    polygons = np.stack([sx, sy], axis=-1).reshape(-1, 3, 2)
+    order = np.argsort(depth.reshape(-1, 3).mean(axis=1))
+    lambert = np.clip(mesh.normals[front] @ _LIGHT, 0.0, 1.0)
+    tone = np.array([MESH_TONES[c] for c in mesh.component[front]])
+    colors = np.clip(tone * (0.55 + 0.5 * lambert)[:, None], 0.0, 1.0)[order]
+    # edges in the face colour close the hairline seams between neighbouring triangles
+    ax.add_collection(PolyCollection(polygons[order], facecolors=colors, edgecolors=colors,
+                                     linewidths=0.25, antialiased=True))
+    ax.set_xlim(*limits[0])
+    ax.set_ylim(*limits[1])
+    ax.set_aspect("equal")
+    ax.set_axis_off()
+    ax.set_title(title, fontsize=8)
+    return int(front.sum())
+
+
+def scale_bar(ax, limits, length_ft=1.0):
+    """A full-scale length bar in the lower left corner of a rendering's panel.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    limits : ((float, float), (float, float))
+        The panel's screen limits, ft (:func:`view_limits`).
+    length_ft : float
+        Length of the bar, ft.
+
+    Returns
+    -------
+    (float, float)
+        Screen x of the bar's two ends, ft.
+    """
+    (x0, x1), (y0, y1) = limits
+    x, y = x0 + 0.04 * (x1 - x0), y0 + 0.05 * (y1 - y0)
+    ax.plot([x, x + length_ft], [y, y], color="k", lw=1.2, solid_capstyle="butt")
+    ax.text(x + 0.5 * length_ft, y + 0.02 * (y1 - y0), f"{length_ft:g} ft", ha="center",
+            va="bottom", fontsize=7)
+    return x, x + length_ft
