@@ -10,9 +10,10 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
 import pytest  # noqa: E402
 
-from trailblazer.note import bodies, figures  # noqa: E402
+from trailblazer.note import bodies, fig4, figures  # noqa: E402
 from trailblazer.note.data import load_values  # noqa: E402
 
 
@@ -92,3 +93,63 @@ def test_rendering_of_a_closed_body_draws_about_half_its_faces(ax):
     drawn = figures.render_mesh(ax, mesh, "body", figures.view_limits([mesh]))
     assert 0.4 < drawn / len(mesh.faces) < 0.6
     assert len(ax.collections) == 1 and ax.get_title() == "body"
+
+
+def _panel(shock_x, body_x0):
+    """A synthetic Fig. 4 panel: a vertical shock line at x = shock_x and a unit square body
+    from x = body_x0, body diameters."""
+    shock = pd.DataFrame({"element": "shock", "piece": 0, "x": [shock_x, shock_x],
+                          "y": [-2.0, 2.0]})
+    sq = np.array([(0, -0.5), (1, -0.5), (1, 0.5), (0, 0.5), (0, -0.5)], dtype=float)
+    body = pd.DataFrame({"element": "body", "piece": 0, "x": body_x0 + sq[:, 0],
+                         "y": sq[:, 1]})
+    return pd.concat([shock, body], ignore_index=True)
+
+
+def test_shock_meets_body_when_the_lines_cross_or_nearly_touch():
+    assert fig4.shock_meets_body(_panel(0.5, 0.0))            # crosses the square
+    assert not fig4.shock_meets_body(_panel(-0.3, 0.0))       # 0.3 d ahead of it
+    # a vertex of the shock 0.01 d from a corner of the body: within the clearance
+    near = _panel(-0.01, 0.0)
+    near.loc[near.element == "shock", "y"] = [-0.5, -2.0]
+    assert fig4.shock_meets_body(near)
+    assert not fig4.shock_meets_body(near, clearance=0.005)
+    assert not fig4.shock_meets_body(_panel(0.5, 0.0)[lambda d: d.element == "body"])
+
+
+def test_fig4_panel_frames_a_failed_estimate_in_red(ax):
+    assert figures.fig4_panel(ax, _panel(0.5, 0.0), 30.0, 2.0, 2.0) is True
+    assert matplotlib.colors.to_hex(ax.spines["left"].get_edgecolor()) == "#c00000"
+    # the view is centred on the body: the square's centre is (0.5, 0)
+    assert ax.get_xlim() == pytest.approx((-1.5, 2.5))
+    assert any("30" in t for t in _texts(ax))
+
+
+def test_fig4_panel_of_a_clear_shock_is_not_framed(ax):
+    assert figures.fig4_panel(ax, _panel(-0.3, 0.0), 0.0, 2.0, 2.0) is False
+    assert not any("fails" in t for t in _texts(ax))
+
+
+def test_fig4_plate_has_one_panel_per_photograph_angle():
+    # model 1's rows of Fig. 4 (data/fig4_panels.csv): every angle gets a drawn panel, the
+    # empty cells of a short row are hidden, and a failed panel is one whose shock meets
+    # the body.
+    rows = fig4.fig4_panels()["model1"]
+    tables, shocks = [], []
+    for configuration, angles in rows:
+        for alpha in angles:
+            table, est = fig4.panel_table("model1", configuration, alpha, n_nose=20)
+            tables.append(table)
+            shocks.append({"model": "model1", "configuration": configuration,
+                           "alpha_deg": alpha, "raised": est.raised_upper or est.raised_lower})
+    panels, summary = pd.concat(tables, ignore_index=True), pd.DataFrame(shocks)
+    fig, failed = figures.fig4_plate("model1", panels, summary, "plate")
+    try:
+        shown = [a for a in fig.axes if a.axison]
+        assert len(shown) == sum(len(angles) for _, angles in rows)
+        for configuration, alpha in failed:
+            sel = panels[(panels.configuration == configuration) & (panels.alpha_deg == alpha)]
+            assert fig4.shock_meets_body(sel)
+        assert fig.get_suptitle() == "plate"
+    finally:
+        plt.close(fig)

@@ -33,7 +33,8 @@ from trailblazer.note.data import (
 )
 from trailblazer.validate import check_range
 
-__all__ = ["fig4_panels", "base_shock_bluntness", "panel_table"]
+__all__ = ["fig4_panels", "base_shock_bluntness", "panel_table", "CLEARANCE_D",
+           "shock_meets_body"]
 
 FIG4_FILE = "fig4_panels.csv"
 FIG4_COLUMNS = ("model", "row", "configuration", "alpha_deg", "source", "ocr_tokens", "method",
@@ -184,3 +185,52 @@ def panel_table(model, configuration_name, alpha_deg, mach=None, gamma=None, *,
     table.insert(0, "model", model)
     return table, shock
 
+
+#: Closest approach, body diameters, of an estimated shock to the drawn outline of the body
+#: or an afterbody below which the estimate is taken to fail (:func:`shock_meets_body`).
+CLEARANCE_D = 0.02
+
+
+def _segments(frame):
+    """Line segments (n, 2, 2) of every polyline of the elements in ``frame``."""
+    segs = [np.stack([xy[:-1], xy[1:]], axis=1)
+            for _, piece in frame.groupby(["element", "piece"])
+            for xy in [piece[["x", "y"]].to_numpy()] if len(xy) > 1]
+    return np.concatenate(segs) if segs else np.empty((0, 2, 2))
+
+
+def shock_meets_body(data, clearance=CLEARANCE_D) -> bool:
+    """True when a panel's estimated shock crosses or nearly touches the drawn body.
+
+    Every segment of the ``shock`` polylines is tested against every segment of the other
+    elements (body outline, impact and shadow lines) for an intersection (the two segment
+    parameters of the crossing point both in [0, 1]); the shock also "meets" the body when
+    one of its vertices comes within ``clearance`` of a vertex of the body's lines.
+
+    Parameters
+    ----------
+    data : pandas.DataFrame
+        One panel of :func:`panel_table`: columns ``element``, ``piece``, ``x``, ``y``
+        (body diameters).
+    clearance : float
+        Smallest allowed vertex-to-vertex distance, body diameters.
+
+    Returns
+    -------
+    bool
+        False also when the panel has no shock or no body line.
+    """
+    shock = _segments(data[data.element == "shock"])
+    body = _segments(data[data.element != "shock"])
+    if not len(shock) or not len(body):
+        return False
+    p, r = shock[:, None, 0], shock[:, None, 1] - shock[:, None, 0]
+    q, s = body[None, :, 0], body[None, :, 1] - body[None, :, 0]
+    cross = r[..., 0] * s[..., 1] - r[..., 1] * s[..., 0]
+    qp = q - p
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (qp[..., 0] * s[..., 1] - qp[..., 1] * s[..., 0]) / cross
+        u = (qp[..., 0] * r[..., 1] - qp[..., 1] * r[..., 0]) / cross
+    crosses = np.any((t >= 0) & (t <= 1) & (u >= 0) & (u <= 1))
+    gap = np.min(np.hypot(*(shock[:, None, 0] - body[None, :, 0]).T))
+    return bool(crosses or gap < clearance)

@@ -14,10 +14,11 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from trailblazer.note import bodies
+from trailblazer.note import bodies, fig4
 
 __all__ = ["NOTE_COLOR", "CALLOUT_READINGS", "dimension_line", "model_drawing", "MESH_TONES",
-           "project", "view_limits", "render_mesh", "scale_bar"]
+           "project", "view_limits", "render_mesh", "scale_bar", "FIG4_COLORS", "fig4_panel",
+           "fig4_plate"]
 
 #: Colour of the note's surviving callouts beside our computed dimensions (Figs. 1 and 2).
 NOTE_COLOR = "purple"
@@ -298,3 +299,141 @@ def scale_bar(ax, limits, length_ft=1.0):
     ax.text(x + 0.5 * length_ft, y + 0.02 * (y1 - y0), f"{length_ft:g} ft", ha="center",
             va="bottom", fontsize=7)
     return x, x + length_ft
+
+
+#: Colours of the computed Fig. 4 panels: background, body silhouette, impact region, shadow.
+FIG4_COLORS = {"background": "#8c8c8c", "body": "#141414", "impact": "#fff2a8",
+               "shadow": "#d0d0d0"}
+
+#: What each configuration of Fig. 3 is called in the panels' titles and captions.
+CONFIGURATION_WORDS = {"body": "body alone", "nozzle": "with nozzle",
+                       "nozzle_antenna": "with nozzle and antenna"}
+
+
+def _frame_panel(ax, color, text):
+    """A coloured frame round a panel and a warning in its lower part."""
+    for side in ax.spines.values():
+        side.set_edgecolor(color)
+        side.set_linewidth(2.0)
+    ax.text(0.5, 0.12, text, transform=ax.transAxes, ha="center", va="bottom", color="white",
+            fontsize=6.5, zorder=6, bbox=dict(fc=color, ec="none", pad=1.5))
+
+
+def fig4_panel(ax, data, alpha, half_width, half_height, raised=False):
+    """Draw one computed Fig. 4 panel: silhouette, impact and shadow lines, bow shock.
+
+    The view is centred on the body; a panel whose shock meets the body
+    (:func:`~trailblazer.note.fig4.shock_meets_body`) is framed in red, one whose shock was
+    steepened to clear the body (``raised``) in orange.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    data : pandas.DataFrame
+        One panel of :func:`~trailblazer.note.fig4.panel_table` (body diameters).
+    alpha : float
+        Angle of attack, deg (written in the corner).
+    half_width, half_height : float
+        Half the extent of the view, body diameters.
+    raised : bool
+        Whether the shock estimate was steepened on a side.
+
+    Returns
+    -------
+    bool
+        True when the estimated shock meets the body (the estimate fails there).
+    """
+    from matplotlib.patches import Polygon
+
+    background, body_color = FIG4_COLORS["background"], FIG4_COLORS["body"]
+    ax.set_facecolor(background)
+    body = data[data.element == "body"]
+    # a thick edge keeps the thin antenna skirt visible as a solid black line
+    ax.add_patch(Polygon(np.column_stack([body.x, body.y]), closed=True, fc=body_color,
+                         ec=body_color, lw=1.8, zorder=3))
+    for element, lw, ls in (("impact", 1.6, "-"), ("shadow", 0.6, "--")):
+        for _, piece in data[data.element == element].groupby("piece"):
+            ax.plot(piece.x, piece.y, color=FIG4_COLORS[element], lw=lw, ls=ls, zorder=4,
+                    solid_capstyle="butt")
+    for _, piece in data[data.element == "shock"].groupby("piece"):
+        ax.plot(piece.x, piece.y, color="#262626", lw=1.8, zorder=2)
+        ax.plot(piece.x, piece.y, color="white", lw=0.8, zorder=2)
+    cx = 0.5 * (body.x.min() + body.x.max())
+    cy = 0.5 * (body.y.min() + body.y.max())
+    ax.set_xlim(cx - half_width, cx + half_width)
+    ax.set_ylim(cy - half_height, cy + half_height)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.text(0.04, 0.95, f"$\\alpha$ = {alpha:g}$\\degree$", transform=ax.transAxes,
+            va="top", color="white", fontsize=9, zorder=6,
+            bbox=dict(fc=background, ec="none", pad=1.0))
+    meets = fig4.shock_meets_body(data)
+    if meets:
+        _frame_panel(ax, "#c00000", "estimate fails here:\nshock meets the body")
+    elif raised:
+        _frame_panel(ax, "#b35900", "shock steepened to clear\nthe body: least reliable")
+    ax.text(0.5, 0.03, "COMPUTED ESTIMATE", transform=ax.transAxes, ha="center",
+            va="bottom", color="#ffd0d0", fontsize=6.5, weight="bold")
+    return meets
+
+
+def fig4_plate(model, panels, summary, title):
+    """The computed Fig. 4 plate of one model: a column per configuration, a row per angle.
+
+    Parameters
+    ----------
+    model : {"model1", "model2"}
+    panels : pandas.DataFrame
+        Every panel of :func:`~trailblazer.note.fig4.panel_table`, concatenated.
+    summary : pandas.DataFrame
+        One row per panel: ``model``, ``configuration``, ``alpha_deg`` and ``raised``
+        (the shock estimate steepened on a side).
+    title : str
+        The plate's title.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+    failed : list of (str, float)
+        ``(configuration, alpha_deg)`` of the panels whose shock meets the body, in the
+        order drawn (by column, then row).
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+
+    rows = fig4.fig4_panels()[model]
+    n_rows = max(len(angles) for _, angles in rows)
+    length = bodies.configuration(model, "nozzle_antenna").overall_length
+    length /= bodies.body(model).base_diameter
+    half = 0.62 * length + 0.45
+    size = 7.5 / max(len(rows), 3)
+    fig, axes = plt.subplots(n_rows, len(rows), figsize=(size * len(rows), size * n_rows + 0.9),
+                             squeeze=False)
+    failed = []
+    for c, (configuration, angles) in enumerate(rows):
+        for r in range(n_rows):
+            if r >= len(angles):
+                axes[r, c].axis("off")
+                continue
+            alpha = angles[r]
+            sel = panels[(panels.model == model) & (panels.configuration == configuration)
+                         & (panels.alpha_deg == alpha)]
+            raised = bool(summary[(summary.model == model)
+                                  & (summary.configuration == configuration)
+                                  & (summary.alpha_deg == alpha)]["raised"].any())
+            if fig4_panel(axes[r, c], sel, alpha, half, half, raised):
+                failed.append((configuration, alpha))
+        axes[0, c].set_title(CONFIGURATION_WORDS[configuration], fontsize=9)
+    handles = [Line2D([], [], color="white", lw=1.2, label="estimated bow shock"),
+               Line2D([], [], color=FIG4_COLORS["impact"], lw=2.6,
+                      label="Newtonian impact region"),
+               Line2D([], [], color=FIG4_COLORS["shadow"], lw=0.9, ls="--",
+                      label="shadow region"),
+               Line2D([], [], color=FIG4_COLORS["body"], lw=6,
+                      label="body silhouette (pitch plane)")]
+    fig.legend(handles=handles, loc="lower center", ncol=2, fontsize=8, frameon=True,
+               facecolor=FIG4_COLORS["background"], labelcolor="black")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout(rect=(0, 0.9 / (size * n_rows + 0.9), 1, 1 - 0.5 / (size * n_rows + 0.9)))
+    return fig, failed
