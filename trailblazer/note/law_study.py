@@ -34,12 +34,14 @@ from trailblazer.aero import panel
 from trailblazer.aero.body_laws import sphere_cone_laws
 from trailblazer.aero.pressure_laws import PRESETS, LawSet
 from trailblazer.aero.stability import local_maxima_deg, search_maximum, slope_per_rad
+from trailblazer.flow import local_inclination
 from trailblazer.geometry.mesh import PANEL_MESH
 from trailblazer.note import bodies, conditions
 from trailblazer.validate import check_choice
 
 __all__ = ["LAW_NAMES", "LAW_LABELS", "laws", "coefficients", "slopes", "pitch_up",
-           "law_effects", "panel_by_law", "panel_spread", "afterbody_effects"]
+           "law_effects", "effect_sentence", "flow_limits", "panel_by_law", "panel_spread",
+           "afterbody_effects"]
 
 #: Law combinations compared, the note's first.
 LAW_NAMES = tuple(PRESETS)
@@ -126,6 +128,80 @@ def law_effects(model: str, name: str, medium: str = "air") -> dict:
         **up,
         "alpha_cm_min_shift_deg": up["alpha_cm_min_deg"] - up0["alpha_cm_min_deg"],
         "cm_at_75_change": up["cm_at_75"] - up0["cm_at_75"],
+    }
+
+
+def effect_sentence(effect: dict) -> str:
+    """One sentence on what a law does to the CN slope at alpha = 0, against the note's words.
+
+    Parameters
+    ----------
+    effect : dict
+        One :func:`law_effects` result (its ``law``, ``cn_slope_per_rad``,
+        ``cn_slope_change_percent``, ``cn_deficit_explained_fraction`` and
+        ``stated_cn_slope_below_theory``).
+
+    Returns
+    -------
+    str
+        For the note's law the reference slope, per rad, and the stated deficit (p. 7);
+        for another law how far, in per cent, it lowers or raises the slope and which part
+        of the stated deficit that explains (or moves away from the measurement by).
+    """
+    n, below = effect["law"], effect["stated_cn_slope_below_theory"]
+    change, part = effect["cn_slope_change_percent"], effect["cn_deficit_explained_fraction"]
+    if n == "note":
+        return (f"note: the reference, CN slope {effect['cn_slope_per_rad']:.4f} per rad at "
+                f"alpha = 0; measured about {below:.0%} below it (p. 7)")
+    if abs(change) < 1e-6:
+        return (f"{n}: CN slope at alpha = 0 unchanged (near alpha = 0 the law acts on the "
+                f"base alone, whose force is axial), none of the stated {below:.0%}")
+    verb = "lowers" if change < 0 else "raises"
+    toward = "explaining" if change < 0 else "moving away from the measurement by"
+    return (f"{n}: {verb} the CN slope at alpha = 0 by {abs(change):.1f} %, {toward} "
+            f"{abs(part):.0%} of the stated {below:.0%}")
+
+
+def flow_limits(medium: str = "air") -> dict:
+    """The flow limits behind the laws, at the test medium's Mach number and gamma.
+
+    Parameters
+    ----------
+    medium : {"air", "helium"}
+        Test medium of :func:`trailblazer.note.conditions.medium` (its Mach number, gamma).
+
+    Returns
+    -------
+    dict
+        ``cp_max`` (stagnation Cp behind a normal shock, the note's law); the largest
+        attached cone and wedge angles and the largest Prandtl-Meyer turn to vacuum,
+        ``max_cone_angle_deg``, ``max_wedge_angle_deg``, ``max_expansion_turn_deg`` (deg);
+        ``vacuum_cp`` and ``base_cp`` = -1/M^2; the surface inclination above which the
+        impact law 2 sin^2 exceeds ``cp_max`` (``impact_exceeds_stagnation_above_deg``)
+        and the angle of attack at which the 9-deg cone's windward generator reaches it
+        (``impact_exceeds_stagnation_alpha_deg``), deg; Cp of that cone at alpha = 0 by
+        Taylor-Maccoll, tangent wedge, impact and modified Newtonian (``cone_cp_*``).
+    """
+    fluid = conditions.medium(medium)
+    mach, gamma = fluid.mach, fluid.gamma
+    half_angle = bodies.body("model1").half_angle_deg
+    cp_max = laws("note", medium).cp_max
+    return {
+        "cp_max": cp_max,
+        "max_cone_angle_deg": np.degrees(local_inclination.max_cone_angle(mach, gamma)),
+        "max_wedge_angle_deg": np.degrees(local_inclination.max_wedge_angle(mach, gamma)),
+        "max_expansion_turn_deg": np.degrees(local_inclination.max_expansion_turn(mach, gamma)),
+        "vacuum_cp": local_inclination.vacuum_cp(mach, gamma),
+        "base_cp": -1.0 / mach**2,
+        "impact_exceeds_stagnation_above_deg": np.degrees(np.arcsin(np.sqrt(cp_max / 2.0))),
+        "impact_exceeds_stagnation_alpha_deg": (np.degrees(np.arcsin(np.sqrt(cp_max / 2.0)))
+                                                - half_angle),
+        "cone_cp_taylor_maccoll": local_inclination.tangent_cone_cp(np.radians(half_angle),
+                                                                   mach, gamma),
+        "cone_cp_wedge": local_inclination.tangent_wedge_cp(np.radians(half_angle), mach,
+                                                           gamma),
+        "cone_cp_impact": 2.0 * np.sin(np.radians(half_angle)) ** 2,
+        "cone_cp_modified": cp_max * np.sin(np.radians(half_angle)) ** 2,
     }
 
 
