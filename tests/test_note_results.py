@@ -89,3 +89,109 @@ def test_effect_sentence_of_the_note_law_quotes_the_computed_slope():
 
     effect = law_study.law_effects("model1", "note")
     assert f"{effect['cn_slope_per_rad']:.4f}" in law_study.effect_sentence(effect)
+
+
+def _tunnel(name):
+    from trailblazer.flow import tunnel
+
+    note = load_values("test_conditions")
+    gas = tunnel.AIR if name == "air" else tunnel.HELIUM
+    return gas, tunnel.TunnelCondition.from_note_units(
+        gas, note[f"{name}.mach"], note[f"{name}.stagnation_pressure"],
+        note[f"{name}.stagnation_temperature"])
+
+
+@pytest.mark.parametrize("name", ["air", "helium"])
+def test_tunnel_results_against_the_isentropic_closed_forms(name):
+    # T = T0 / (1 + (g - 1) M^2 / 2), V = M sqrt(g R T); a higher Mach number at the same
+    # stagnation state gives a colder, thinner stream and a lower Reynolds number.
+    from trailblazer.note.conditions import tunnel_results
+    from trailblazer.units import FT
+
+    gas, cond = _tunnel(name)
+    out = tunnel_results(name, cond)
+    g, m = gas.gamma, cond.mach
+    t = cond.stagnation_temperature_K / (1 + 0.5 * (g - 1) * m * m)
+    assert out["static_temperature_K"] == pytest.approx(t, rel=1e-12)
+    assert out["velocity_ft_s"] == pytest.approx(
+        m * math.sqrt(g * gas.gas_constant_J_kg_K * t) / FT, rel=1e-12)
+    low, high = out["reynolds_per_ft_mach_band"]
+    assert low > out["reynolds_per_ft"] > high
+    note_re = load_values("test_conditions")[f"{name}.reynolds_per_ft"]
+    assert out["reynolds_difference_percent_vs_note"] == pytest.approx(
+        100 * (out["reynolds_per_ft"] / note_re - 1), rel=1e-12)
+    # the default viscosity law is the first of the medium's laws
+    first = next(iter(out["reynolds_per_ft_by_viscosity_law"].values()))
+    assert first == pytest.approx(out["reynolds_per_ft"], rel=1e-12)
+    assert (out["reynolds_per_ft_mach_band_by_viscosity_law"][
+        next(iter(out["reynolds_per_ft_by_viscosity_law"]))] == pytest.approx([low, high]))
+
+
+def test_tunnel_results_reference_reynolds_is_rho_v_over_the_reference_viscosity():
+    from trailblazer.note.conditions import tunnel_results
+    from trailblazer.units import FT
+
+    gas, cond = _tunnel("air")
+    out = tunnel_results("air", cond)
+    rho = out["static_pressure_Pa"] / (gas.gas_constant_J_kg_K * out["static_temperature_K"])
+    v = out["velocity_ft_s"] * FT
+    assert out["reynolds_per_ft_reference_viscosity"] == pytest.approx(
+        rho * v / out["reference_viscosity_Pa_s"] * FT, rel=1e-9)
+
+
+def _states():
+    from trailblazer.note.base_turn import shoulder_states
+
+    note = load_values("test_conditions")
+    cone = math.radians(load_values("models")["model1.half_angle_deg"])
+    return shoulder_states(note["flow_turn.mach"], cone)
+
+
+def test_turn_curves_start_from_no_turn_at_the_shoulder_pressure():
+    # At p_b = p_e the gas does not expand: no turn; the turn grows as p_b falls.
+    import numpy as np
+
+    from trailblazer.note.base_turn import TURN_CURVE_COLUMNS, turn_curves
+
+    states = _states()
+    curves = turn_curves(states, 11)
+    assert list(curves.columns) == list(TURN_CURVE_COLUMNS)
+    assert list(curves["shoulder_gas"].unique()) == list(states)
+    for key, st in states.items():
+        sub = curves[curves["shoulder_gas"] == key]
+        assert len(sub) == 11
+        assert sub["base_pressure_ratio"].iloc[0] == pytest.approx(0.02)
+        assert sub["base_pressure_ratio"].iloc[-1] == pytest.approx(st.pressure_ratio)
+        assert sub["turn_angle_deg"].iloc[-1] == pytest.approx(0.0, abs=1e-9)
+        assert np.all(np.diff(sub["turn_angle_deg"]) < 0)
+
+
+def test_headline_turns_are_prandtl_meyer_turns_to_the_rule_pressures():
+    # Independently of the package's expansion: the turn is nu(M_b) - nu(M_e), with M_b from
+    # the isentropic pressure ratio p_b / p_e.
+    from trailblazer.flow import baseflow
+    from trailblazer.note.base_turn import headline_turns, turn_summary
+
+    note = load_values("test_conditions")
+    g = 1.4
+
+    def nu(m):
+        k = math.sqrt((g + 1) / (g - 1))
+        return k * math.atan(math.sqrt(m * m - 1) / k) - math.atan(math.sqrt(m * m - 1))
+
+    def mach_after(m, pressure_ratio):
+        total = (1 + 0.5 * (g - 1) * m * m) * pressure_ratio ** (-(g - 1) / g)
+        return math.sqrt(2 * (total - 1) / (g - 1))
+
+    states = _states()
+    pb = baseflow.base_pressure_ratio_high_mach(note["flow_turn.mach"])
+    summary = turn_summary(states, states, pb, 220.0, note["flow_turn.frozen"],
+                           note["physical_boundary_angle"])
+    out = headline_turns(summary, states)
+    for key, gas in (("sharp_cone_edge", "sharp_cone_edge"),
+                     ("normal_shock_gas", "normal_shock_gas")):
+        st = states[key]
+        expected = math.degrees(nu(mach_after(st.mach, pb / st.pressure_ratio)) - nu(st.mach))
+        assert out[f"frozen_deg_{gas}"] == pytest.approx(expected, rel=1e-6)
+    assert out["local_mach_sharp"] == out["cone_surface_mach"] == states["sharp_cone_edge"].mach
+    assert out["local_mach_normal_shock"] == states["normal_shock_gas"].mach

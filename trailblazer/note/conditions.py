@@ -11,11 +11,14 @@ from __future__ import annotations
 import functools
 from dataclasses import dataclass
 
+from trailblazer import units
+from trailblazer.flow import reference_viscosity, transport, tunnel
 from trailblazer.note.data import DataFileError, load_values
 from trailblazer.validate import check_choice
 
 __all__ = ["MEDIA", "Medium", "medium", "condition", "physical_boundary_angle_deg",
-           "cn_slope_below_theory", "cn_slope_factor", "cn_peak_statement", "ca_order_alpha_deg"]
+           "cn_slope_below_theory", "cn_slope_factor", "cn_peak_statement", "ca_order_alpha_deg",
+           "tunnel_results"]
 
 MEDIA = ("air", "helium")
 
@@ -109,3 +112,53 @@ def ca_order_alpha_deg(model: str) -> float:
     """
     check_choice("model", model, ("model1", "model2"))
     return _statements()[f"{model}.ca_order_alpha_deg"]
+
+
+def tunnel_results(name: str, stagnation: tunnel.TunnelCondition) -> dict:
+    """The free stream of one test medium and its Reynolds number against the note's (p. 4).
+
+    Parameters
+    ----------
+    name : {"air", "helium"}
+        The test medium: its Mach-number accuracy (:func:`medium`), the note's Reynolds
+        number per foot and its viscosity laws (:data:`trailblazer.flow.transport.AIR_LAWS`
+        or ``HELIUM_LAWS``; the first is the default of :func:`trailblazer.flow.tunnel.free_stream`).
+    stagnation : trailblazer.flow.tunnel.TunnelCondition
+        The tunnel's Mach number and stagnation state (the note's, with the helium
+        stagnation temperature as read in ``data/test_conditions.csv``).
+
+    Returns
+    -------
+    dict
+        ``reynolds_per_ft`` (1/ft, default viscosity law) and its
+        ``reynolds_difference_percent_vs_note``; ``reynolds_per_ft_mach_band`` at the Mach
+        number minus and plus its stated accuracy, also ``_by_viscosity_law``;
+        ``reynolds_per_ft_by_viscosity_law``; with the modern reference viscosity
+        (:mod:`trailblazer.flow.reference_viscosity`) ``reynolds_per_ft_reference_viscosity``,
+        ``reference_viscosity_Pa_s`` and ``reference_viscosity_source``;
+        ``static_temperature_K``, ``static_pressure_Pa`` and ``velocity_ft_s``.
+    """
+    check_choice("medium", name, MEDIA)
+    laws = transport.AIR_LAWS if name == "air" else transport.HELIUM_LAWS
+    accuracy = medium(name).mach_accuracy
+    band = [stagnation.mach - accuracy, stagnation.mach + accuracy]
+    note_reynolds = condition(f"{name}.reynolds_per_ft")
+    fs = tunnel.free_stream(stagnation)
+    return {
+        "reynolds_per_ft": fs.reynolds_per_ft,
+        "reynolds_difference_percent_vs_note": 100.0 * (fs.reynolds_per_ft / note_reynolds
+                                                        - 1.0),
+        "reynolds_per_ft_mach_band": list(tunnel.reynolds_per_ft(stagnation, mach=band)),
+        "reynolds_per_ft_mach_band_by_viscosity_law": {
+            law: list(tunnel.reynolds_per_ft(stagnation, law, mach=band)) for law in laws},
+        "reynolds_per_ft_by_viscosity_law": {
+            law: tunnel.free_stream(stagnation, law).reynolds_per_ft for law in laws},
+        "reynolds_per_ft_reference_viscosity":
+            reference_viscosity.reference_reynolds_per_ft(name, fs),
+        "reference_viscosity_Pa_s": reference_viscosity.reference_viscosity(
+            name, fs.static_temperature_K, fs.static_pressure_Pa),
+        "reference_viscosity_source": reference_viscosity.REFERENCE_SOURCES[name],
+        "static_temperature_K": fs.static_temperature_K,
+        "static_pressure_Pa": fs.static_pressure_Pa,
+        "velocity_ft_s": fs.velocity_m_s / units.FT,
+    }
