@@ -153,3 +153,55 @@ def test_fig4_plate_has_one_panel_per_photograph_angle():
         assert fig.get_suptitle() == "plate"
     finally:
         plt.close(fig)
+
+
+def _tornado_result(primary):
+    """A one-statement study result: the model 1 speed statement, primary value ``primary``,
+    accepted between 15 000 and 16 000 ft/s."""
+    result = {"summary": {"m1_speed_100kft": {
+        "accepted_interval": [15000.0, 16000.0], "claim_id": "C99",
+        "description": "model 1 speed at 100 000 ft", "unit": "ft/s"}},
+        "tornado": {"m1_speed_100kft": {"primary": primary}}}
+    rows = pd.DataFrame([
+        {"statement": "m1_speed_100kft", "parameter": "cn_reading", "reading": "ratio",
+         "value": 15100.0, "primary_value": primary},
+        # a change far below a thousandth of the tolerance: left out
+        {"statement": "m1_speed_100kft", "parameter": "cn_reading", "reading": "literal",
+         "value": 15500.0 + 1e-6, "primary_value": primary},
+        {"statement": "m1_speed_100kft", "parameter": "cn_reading", "reading": "literal",
+         "value": None, "primary_value": primary}])
+    return result, rows
+
+
+def test_tornado_panel_draws_one_bar_per_reading_that_moves_the_value(ax):
+    from trailblazer.note.study.register import reading_words
+
+    result, rows = _tornado_result(15500.0)
+    drawn = figures.tornado_panel(ax, "m1_speed_100kft", result, rows)
+    assert list(drawn["value"]) == [15100.0]
+    bars = [line for line in ax.lines if line.get_linewidth() == 5]
+    assert len(bars) == 1
+    assert list(bars[0].get_xdata()) == [15500.0, 15100.0]
+    assert matplotlib.colors.to_hex(bars[0].get_color()) == matplotlib.colors.to_hex("C3")
+    assert [t.get_text() for t in ax.get_yticklabels()] == [reading_words("cn_reading",
+                                                                          "ratio")]
+    # the view spans the accepted interval and the bar, padded by 8 % of that span
+    left, right = ax.get_xlim()
+    assert (left, right) == pytest.approx((15000.0 - 80.0, 16000.0 + 80.0))
+    assert ax.get_title().startswith("C99: model 1 speed")
+
+
+def test_tornado_panel_without_a_primary_value_says_so(ax):
+    result, rows = _tornado_result(None)
+    drawn = figures.tornado_panel(ax, "m1_speed_100kft", result, rows)
+    assert drawn.empty and _texts(ax) == ["no value at the primary reading"]
+
+
+def test_tornado_legend_names_the_four_marks():
+    fig = plt.figure()
+    try:
+        legend = figures.tornado_legend(fig)
+        assert len(legend.get_texts()) == 4
+        assert "raises" in legend.get_texts()[0].get_text()
+    finally:
+        plt.close(fig)

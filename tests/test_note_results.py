@@ -195,3 +195,26 @@ def test_headline_turns_are_prandtl_meyer_turns_to_the_rule_pressures():
         assert out[f"frozen_deg_{gas}"] == pytest.approx(expected, rel=1e-6)
     assert out["local_mach_sharp"] == out["cone_surface_mach"] == states["sharp_cone_edge"].mach
     assert out["local_mach_normal_shock"] == states["normal_shock_gas"].mach
+
+
+def test_chapter_results_keep_the_study_and_key_claims_by_id():
+    from trailblazer.note.study.tables import FEASIBLE_KEYS, chapter_results
+
+    feasible = {k: [k] for k in FEASIBLE_KEYS} | {"best_count": 3, "extra": "dropped"}
+    result = {
+        "summary": {"a": {"claim_id": "C1", "description": "words", "min": 1.0},
+                    "b": {"claim_id": None, "description": "more words", "min": 2.0}},
+        "feasible": {"motion": feasible, "all": feasible, "other": feasible},
+        "importance": {"p": 0.5}, "factorial_parameters": ["p"], "sobol_parameters": [],
+        "design": [{}, {}, {}], "counts": {"points": 3, "runs_computed": 7},
+        "settings": {"seed": 1}, "engine_primary": {"rtol": 1e-6}}
+    out = chapter_results(result, {"C1": {"low": 1.0}}, "here", 0)
+    assert out["summary"] == {"a": {"claim_id": "C1", "min": 1.0},
+                              "b": {"claim_id": None, "min": 2.0}}
+    assert out["claims"] == {"C1": {"claim_id": "C1", "min": 1.0, "statement_key": "a"}}
+    assert set(out["feasible"]) == {"motion", "all"}
+    assert set(out["feasible"]["all"]) == set(FEASIBLE_KEYS)
+    assert out["counts"] == {"points": 3}          # the cache decides runs_computed
+    assert out["design_points"] == 3 and out["factorial_design"] == ""
+    assert out["fast"] is False and out["source"] == "here"
+    assert out["sensitivity"] == {"C1": {"low": 1.0}}

@@ -122,7 +122,8 @@ def tunnel_results(name: str, stagnation: tunnel.TunnelCondition) -> dict:
     name : {"air", "helium"}
         The test medium: its Mach-number accuracy (:func:`medium`), the note's Reynolds
         number per foot and its viscosity laws (:data:`trailblazer.flow.transport.AIR_LAWS`
-        or ``HELIUM_LAWS``; the first is the default of :func:`trailblazer.flow.tunnel.free_stream`).
+        or ``HELIUM_LAWS``; the first is the default of
+        :func:`trailblazer.flow.tunnel.free_stream`).
     stagnation : trailblazer.flow.tunnel.TunnelCondition
         The tunnel's Mach number and stagnation state (the note's, with the helium
         stagnation temperature as read in ``data/test_conditions.csv``).

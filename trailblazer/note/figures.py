@@ -11,6 +11,9 @@ meshes of Fig. 3, body diameters for Fig. 4.
 
 from __future__ import annotations
 
+import math
+import textwrap
+
 import numpy as np
 import pandas as pd
 
@@ -18,7 +21,7 @@ from trailblazer.note import bodies, fig4
 
 __all__ = ["NOTE_COLOR", "CALLOUT_READINGS", "dimension_line", "model_drawing", "MESH_TONES",
            "project", "view_limits", "render_mesh", "scale_bar", "FIG4_COLORS", "fig4_panel",
-           "fig4_plate"]
+           "fig4_plate", "tornado_panel", "tornado_legend"]
 
 #: Colour of the note's surviving callouts beside our computed dimensions (Figs. 1 and 2).
 NOTE_COLOR = "purple"
@@ -437,3 +440,81 @@ def fig4_plate(model, panels, summary, title):
     fig.suptitle(title, fontsize=9)
     fig.tight_layout(rect=(0, 0.9 / (size * n_rows + 0.9), 1, 1 - 0.5 / (size * n_rows + 0.9)))
     return fig, failed
+
+
+def tornado_panel(ax, key, result, tornado):
+    """One panel of a tornado diagram: one reading changed at a time, for one stated output.
+
+    A bar spans the value at the primary reading (vertical line) and the value with one
+    parameter's alternative reading (blue: larger, red: smaller), labelled by the reading
+    in the register's words; the grey band is what the note's value and tolerance accept.
+    Readings that move the output by less than a thousandth of its tolerance
+    (:func:`~trailblazer.note.study.analysis.tolerance_scale`) are left out.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    key : str
+        A statement of :data:`~trailblazer.note.study.statements.STATEMENTS`.
+    result : dict
+        A study's result (its ``summary`` and ``tornado`` entries).
+    tornado : pandas.DataFrame
+        :func:`~trailblazer.note.study.tables.tornado_rows` of ``result``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The readings drawn as bars, top to bottom (empty when there is no value at the
+        primary reading or no reading moves it).
+    """
+    from trailblazer.note.study.analysis import tolerance_scale
+    from trailblazer.note.study.register import reading_words
+
+    entry = result["summary"][key]
+    rows = tornado[tornado["statement"] == key].dropna(subset=["value"])
+    base = result["tornado"][key]["primary"]
+    lo, hi = (math.inf if v is None else v for v in entry["accepted_interval"])
+    lo = -math.inf if entry["accepted_interval"][0] is None else lo
+    ax.set_title(textwrap.fill(f"{entry['claim_id'] or 'p. 9'}: {entry['description']}", 48),
+                 fontsize=8.5)
+    ax.set_xlabel(entry["unit"], fontsize=8, labelpad=1)
+    if base is None:
+        ax.text(0.5, 0.5, "no value at the primary reading\n(the envelope never reopens: "
+                "no neck)" if key.endswith("_neck") else "no value at the primary reading",
+                ha="center", va="center", transform=ax.transAxes, fontsize=8)
+        ax.set_xticks([])
+        ax.set_yticks([])
+        return rows.iloc[:0]
+    rows = rows[(rows["value"] - base).abs() > 1e-3 * tolerance_scale(key, base)]
+    labels = []
+    for y, (_, r) in enumerate(rows.iterrows()):
+        ax.plot([base, r["value"]], [y, y], color="C0" if r["value"] >= base else "C3", lw=5)
+        # the reading in the register's words, on one line
+        labels.append(textwrap.shorten(reading_words(r["parameter"], r["reading"]), 68,
+                                       placeholder=" ..."))
+    if not labels:
+        ax.text(0.5, 0.5, "no reading moves it", ha="center", va="center",
+                transform=ax.transAxes, fontsize=8)
+    ax.axvline(base, color="k", lw=0.8)
+    # 8 pt at 11 in wide: about 10 px on the book's 968-px column
+    ax.set_yticks(range(len(labels)), labels, fontsize=8)
+    ax.tick_params(axis="x", labelsize=8)
+    span = list(rows["value"]) + [base] + [v for v in (lo, hi) if math.isfinite(v)]
+    pad = 0.08 * (max(span) - min(span) or abs(base) or 1.0)
+    left, right = min(span) - pad, max(span) + pad
+    ax.set_xlim(left, right)
+    ax.axvspan(max(lo, left), min(hi, right), color="0.85", zorder=0)
+    ax.set_ylim(len(labels) - 0.5 if labels else 0.5, -0.5)
+    return rows
+
+
+def tornado_legend(fig):
+    """The key of the tornado diagrams, below the panels of ``fig``."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    handles = [Line2D([], [], color="C0", lw=5, label="this reading raises the value"),
+               Line2D([], [], color="C3", lw=5, label="this reading lowers the value"),
+               Line2D([], [], color="k", lw=0.8, label="value at the primary reading"),
+               Patch(color="0.85", label="accepted by the note's value and tolerance")]
+    return fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=9, frameon=False)

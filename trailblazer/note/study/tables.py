@@ -17,7 +17,7 @@ from trailblazer.note.study.sensitivity import GEOMETRY_CLAIMS
 from trailblazer.note.study.statements import STATEMENTS
 
 __all__ = ["register_table", "antenna_table", "summary_table", "feasible_table",
-           "tornado_rows", "register_digest", "geometry_sensitivity_table"]
+           "tornado_rows", "register_digest", "geometry_sensitivity_table", "chapter_results"]
 
 
 def register_digest() -> str:
@@ -132,3 +132,56 @@ def geometry_sensitivity_table(entries: dict) -> pd.DataFrame:
                   "value": value, "antenna geometries": "; ".join(labels)}
                  for value, labels in groups.items()]
     return pd.DataFrame(rows)
+
+
+#: The entries of a study's feasible set that the chapter's results keep, per group.
+FEASIBLE_KEYS = ("statements", "best_count", "best", "all_reproduced_by", "never_reproduced",
+                 "reproduced_somewhere")
+
+
+def chapter_results(result: dict, sensitivity_entries: dict, source: str, fast: bool) -> dict:
+    """What notebook 11 saves of a study's result for the scorecard and the chapter.
+
+    Parameters
+    ----------
+    result : dict
+        A study's result (:func:`trailblazer.note.study.execute.run_study`, or the stored
+        ``study.json`` of the command-line study).
+    sensitivity_entries : dict
+        The scorecard's sensitivity entries by claim id
+        (:func:`.sensitivity.statement_entries` and :func:`.sensitivity.geometry_entries`).
+    source : str
+        Which study it is, in words.
+    fast : bool
+        Whether the notebook ran with fast parameters.
+
+    Returns
+    -------
+    dict
+        ``summary`` per statement (without its description), the same by claim id under
+        ``claims`` (with its ``statement_key``), the ``feasible`` sets of the ``motion`` and
+        ``all`` groups (:data:`FEASIBLE_KEYS`), the ``sensitivity`` entries, the Morris
+        ``importance``, the factorial and Sobol parameters, the number of design points, the
+        run ``counts`` without ``runs_computed`` (which the cache decides), the
+        ``settings``, the engine's primary runs (``engine_primary``), ``source`` and ``fast``.
+    """
+    summary = {key: {k: v for k, v in e.items() if k != "description"}
+               for key, e in result["summary"].items()}
+    return {
+        "summary": summary,
+        "claims": {e["claim_id"]: {**summary[key], "statement_key": key}
+                   for key, e in result["summary"].items() if e["claim_id"]},
+        "feasible": {g: {k: result["feasible"][g][k] for k in FEASIBLE_KEYS}
+                     for g in ("motion", "all")},
+        "sensitivity": sensitivity_entries,
+        "importance": result["importance"],
+        "factorial_parameters": result["factorial_parameters"],
+        "factorial_design": result.get("factorial_design", ""),
+        "design_points": len(result["design"]),
+        "sobol_parameters": result["sobol_parameters"],
+        "counts": {k: v for k, v in result["counts"].items() if k != "runs_computed"},
+        "settings": result["settings"],
+        # the primary runs flown by the engine; the batch integrator's values there
+        "engine_primary": result["engine_primary"],
+        "source": source, "fast": bool(fast),
+    }
