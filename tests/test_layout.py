@@ -157,6 +157,9 @@ def _typed_facts() -> dict[tuple[str, float], list[str]]:
 #: that is gone (so the list only shrinks).
 STILL_TYPED = {
     ("trailblazer/flow/transport.py", 0.66),  # Bird's VHS exponent of air, not the bluntness
+    # a grey tone of Fig. 3's renderings, not the bluntness (moved with the rendering code
+    # from notebook 03)
+    ("trailblazer/note/figures.py", 0.66),
     ("trailblazer/note/bodies.py", 0.102), ("trailblazer/note/bodies.py", 0.117),
     ("trailblazer/note/reentry.py", 0.324),
     ("trailblazer/note/study/afterbody.py", 174.0),
@@ -165,7 +168,6 @@ STILL_TYPED = {
     ("trailblazer/note/study/outputs.py", 17.4),
     ("notebooks/02_models_fig01_02.ipynb", 0.102), ("notebooks/02_models_fig01_02.ipynb", 0.117),
     ("notebooks/02_models_fig01_02.ipynb", 0.662),
-    ("notebooks/03_configurations_fig03.ipynb", 0.66),
     ("notebooks/05_test_conditions.ipynb", 0.66), ("notebooks/05_test_conditions.ipynb", 13.5),
     ("notebooks/05_test_conditions.ipynb", 137.0),
     ("notebooks/06_flowfield_fig04.ipynb", 0.324), ("notebooks/06_flowfield_fig04.ipynb", 174.0),
