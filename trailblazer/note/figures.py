@@ -1,12 +1,14 @@
-"""Drawing helpers for the note's figures: the model drawings, the renderings, Fig. 4 panels.
+"""Drawing helpers for the note's figures: model drawings, renderings, Fig. 4, tornadoes.
 
 The notebooks draw the computed counterparts of the note's lost figures; the drawing code
 that is more than a few lines, or that two figures share, lives here so that each notebook
-cell does one thing. Every function draws on a matplotlib axis it is given (matplotlib is
-imported inside the functions, so importing this module does not load it) and returns the
-numbers it drew, so a test can check them against the geometry. Lengths are those of the
+cell does one thing. The functions draw on a matplotlib axis or figure they are given, or
+make one (:func:`fig4_plate`); matplotlib is imported inside them, so importing this module
+does not load it. Each returns what it drew (the outline, the faces, the failed panels, the
+bars), so a test can check that against the geometry. Lengths are those of the
 objects drawn: inches for the wind-tunnel models of Figs. 1 and 2, ft for the full-scale
-meshes of Fig. 3, body diameters for Fig. 4.
+meshes of Fig. 3, body diameters for Fig. 4; the tornado diagrams of the reconstruction
+study (notebook 11) are in each statement's unit.
 """
 
 from __future__ import annotations
