@@ -457,7 +457,7 @@ def tornado_panel(ax, key, result, tornado):
     ----------
     ax : matplotlib.axes.Axes
     key : str
-        A statement of :data:`~trailblazer.note.study.statements.STATEMENTS`.
+        A statement of :func:`~trailblazer.note.study.statements.statements`.
     result : dict
         A study's result (its ``summary`` and ``tornado`` entries).
     tornado : pandas.DataFrame
