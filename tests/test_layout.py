@@ -6,8 +6,10 @@
 - no fact of the note in ``data/`` (every number of its value files and the stated numbers of
   the claims register that is not a round number, :func:`_is_signature`) is typed as a code
   literal or quoted in a string (captions included) in ``trailblazer/`` outside the data
-  loaders, nor in notebook code cells, apart from the occurrences still listed in
-  ``STILL_TYPED``: they come from ``data/`` with their provenance;
+  loaders, nor in notebook code cells: code reads each from ``data/`` with its provenance.
+  The only numbers accepted are those of ``NOT_NOTE_FACTS``, each a coincidence that says
+  in words what the number is (a viscosity exponent, a grey tone); an entry no longer
+  typed fails the test, so that list can only shrink;
 - the study's statements (``data/study_statements.csv``) quote no fact of the note either:
   their descriptions take it from the claims register;
 - every third-party import of the package is declared in ``pyproject.toml``, and
@@ -153,36 +155,20 @@ def _typed_facts() -> dict[tuple[str, float], list[str]]:
     return found
 
 
-#: Facts still typed where they were found when this test began to read every fact of
-#: data/ (file, value): each is to move to data/ (or be read from the claims register) by
-#: the file's owner. The test fails on any typed fact not listed here, and on a listed one
-#: that is gone (so the list only shrinks).
-STILL_TYPED = {
-    ("trailblazer/flow/transport.py", 0.66),  # Bird's VHS exponent of air, not the bluntness
-    # a grey tone of Fig. 3's renderings, not the bluntness (moved with the rendering code
-    # from notebook 03)
-    ("trailblazer/note/figures.py", 0.66),
-    ("trailblazer/note/bodies.py", 0.102), ("trailblazer/note/bodies.py", 0.117),
-    ("trailblazer/note/reentry.py", 0.324),
-    ("trailblazer/note/study/afterbody.py", 174.0),
-    ("trailblazer/note/study/outputs.py", 17.4),
-    ("notebooks/02_models_fig01_02.ipynb", 0.102), ("notebooks/02_models_fig01_02.ipynb", 0.117),
-    ("notebooks/02_models_fig01_02.ipynb", 0.662),
-    ("notebooks/05_test_conditions.ipynb", 0.66), ("notebooks/05_test_conditions.ipynb", 13.5),
-    ("notebooks/05_test_conditions.ipynb", 137.0),
-    ("notebooks/06_flowfield_fig04.ipynb", 0.324), ("notebooks/06_flowfield_fig04.ipynb", 174.0),
-    ("notebooks/07_aerodynamics_fig05_08.ipynb", 0.324),
-    ("notebooks/07b_panel_convergence.ipynb", 0.324),
-    ("notebooks/07b_panel_convergence.ipynb", 147.0),
-    ("notebooks/07b_panel_convergence.ipynb", 174.0),
-    ("notebooks/07c_pressure_laws.ipynb", 174.0),
-    ("notebooks/08_motion_fig09_11.ipynb", 14000.0),
-    ("notebooks/08_motion_fig09_11.ipynb", 15900.0),
-    ("notebooks/08_motion_fig09_11.ipynb", 2.75), ("notebooks/08_motion_fig09_11.ipynb", -3.148),
-    ("notebooks/08_motion_fig09_11.ipynb", -4.086),
-    ("notebooks/08_motion_fig09_11.ipynb", -0.645),
-    ("notebooks/09_explorer.ipynb", 0.662),
+#: Numbers typed in code or a notebook that equal a fact of the note but mean something else
+#: (file, value, what it is). The layout test accepts these and nothing else; an entry whose
+#: number is no longer typed in its file fails the test (so the list only shrinks).
+NOT_NOTE_FACTS = {
+    ("trailblazer/flow/transport.py", 0.66,
+     "the temperature exponent omega of Bird's VHS viscosity law of helium (Bird 1994, "
+     "table A1), not model 1's bluntness 0.660"),
+    ("trailblazer/note/figures.py", 0.66,
+     "the blue channel of the grey tone of the base in the renderings of Fig. 3, not model "
+     "1's bluntness"),
 }
+
+#: The (file, value) pairs of :data:`NOT_NOTE_FACTS`.
+ACCEPTED = {(name, value) for name, value, _ in NOT_NOTE_FACTS}
 
 
 def test_the_facts_are_read_from_data():
@@ -192,14 +178,24 @@ def test_the_facts_are_read_from_data():
     assert not any(_is_signature(v) for v in (0.0, 1.0, 2.0, 9.0, 20.0, 90.0, 180.0, 0.05))
 
 
-def test_no_new_note_fact_typed_in_code_or_notebooks():
+def test_no_note_fact_typed_in_code_or_notebooks():
     typed = _typed_facts()
-    new = {k: v for k, v in typed.items() if k not in STILL_TYPED}
-    assert not new, "facts of the note typed into code or notebooks (read them from data/):\n" \
+    new = {k: v for k, v in typed.items() if k not in ACCEPTED}
+    assert not new, "facts of the note typed into code or notebooks (read them from data/; a " \
+        "number that only equals a fact goes to NOT_NOTE_FACTS with its meaning):\n" \
         + "\n".join(f"{w}  [{', '.join(NOTE_FACTS[k[1]][:2])}]" for k, v in sorted(new.items())
                     for w in v)
-    gone = sorted(STILL_TYPED - set(typed))
-    assert not gone, f"no longer typed: remove from STILL_TYPED: {gone}"
+    gone = sorted(ACCEPTED - set(typed))
+    assert not gone, f"no longer typed: remove from NOT_NOTE_FACTS: {gone}"
+
+
+def test_every_accepted_coincidence_says_what_it_is():
+    # one entry per (file, value), each with its meaning in words, and each a fact's value
+    assert len(ACCEPTED) == len(NOT_NOTE_FACTS)
+    for name, value, reason in NOT_NOTE_FACTS:
+        assert value in NOTE_FACTS, (name, value)
+        assert (ROOT / name).is_file(), name
+        assert len(reason.split()) >= 5, (name, value, reason)
 
 
 def test_the_study_statements_quote_no_fact_of_the_note():
@@ -234,7 +230,7 @@ def test_a_fact_typed_into_a_module_fails_the_layout_test(tmp_path, monkeypatch)
                         {copy / "note" / "data.py", copy / "note" / "conditions.py"})
     monkeypatch.setattr(sys.modules[__name__], "ROOT", tmp_path)
     typed = _typed_facts()
-    new = {k for k in typed if k not in STILL_TYPED}
+    new = {k for k in typed if k not in ACCEPTED}
     assert new == {("trailblazer/aero/panel.py", 56.0)}
 
 

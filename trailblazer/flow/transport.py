@@ -37,6 +37,7 @@ __all__ = [
     "SUTHERLAND_TEMPERATURE_K",
     "AIR_LAWS",
     "HELIUM_LAWS",
+    "HELIUM_EXPONENTS",
     "sutherland_viscosity",
     "air_viscosity",
     "helium_viscosity",
@@ -51,6 +52,8 @@ SUTHERLAND_TEMPERATURE_K = 110.4
 #: The viscosity laws of air :func:`air_viscosity` accepts.
 AIR_LAWS = ("sutherland", "linear", "hirschel")
 HELIUM_LAWS = ("bird_vhs", "power_0647")
+#: Temperature exponent omega of each helium law of :func:`helium_viscosity`, 1.
+HELIUM_EXPONENTS = {"bird_vhs": 0.66, "power_0647": 0.647}
 
 _HELIUM_REFERENCE_PA_S = 1.865e-5
 _HELIUM_REFERENCE_K = 273.0
@@ -128,10 +131,9 @@ def helium_viscosity(temperature_K, law="bird_vhs"):
         Dynamic viscosity, Pa s.
     """
     t = _temperature(temperature_K)
-    exponents = {"bird_vhs": 0.66, "power_0647": 0.647}
-    if law not in exponents:
+    if law not in HELIUM_EXPONENTS:
         raise ValueError(f"law must be one of {HELIUM_LAWS}, got {law!r}")
-    return _HELIUM_REFERENCE_PA_S * np.power(t / _HELIUM_REFERENCE_K, exponents[law])
+    return _HELIUM_REFERENCE_PA_S * np.power(t / _HELIUM_REFERENCE_K, HELIUM_EXPONENTS[law])
 
 
 def viscosity(gas, temperature_K, law=None):

@@ -35,7 +35,7 @@ from trailblazer.validate import check_choice, check_greater, check_open_interva
 __all__ = [
     "MODELS",
     "CONFIGURATIONS",
-    "SCALES",
+    "SCALES",  # noqa: F822 (module __getattr__)
     "MODEL1",  # noqa: F822 (module __getattr__)
     "MODEL2",  # noqa: F822 (module __getattr__)
     "NOZZLE",  # noqa: F822 (module __getattr__)
@@ -56,7 +56,8 @@ __all__ = [
 
 MODELS = ("model1", "model2")
 CONFIGURATIONS = ("body", "nozzle", "nozzle_antenna")
-SCALES = ("full", "0.117", "0.102")
+#: ``SCALES``, read on first access: ``"full"`` and the two wind-tunnel model scales as the
+#: note prints them (p. 4, rear sting and side/nose sting), e.g. ``body(model, SCALES[1])``.
 #: Readings of the 19.8-deg boundary angle (``boundary_reading`` of the register).
 BOUNDARY_READINGS = ("axis", "cone")
 
@@ -166,17 +167,28 @@ def antenna(reading: str | None = None,
 
 
 def __getattr__(name):
-    # MODEL1, MODEL2, NOZZLE, ANTENNA and FULL_SCALE_BASE_DIAMETER_FT are read from data/
-    # on first access (PEP 562), so importing this module reads no file.
+    # MODEL1, MODEL2, NOZZLE, ANTENNA, FULL_SCALE_BASE_DIAMETER_FT and SCALES are read from
+    # data/ on first access (PEP 562), so importing this module reads no file.
     if name in _LAZY:
         return _instances()[name]
+    if name == "SCALES":
+        return ("full", *_model_scales())
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def _scale_factor(scale: str) -> float:
-    """Model scale of the rear-sting (0.117) or side/nose-sting (0.102) models (p. 4)."""
+def _model_scales() -> dict:
+    """The wind-tunnel model scales (p. 4) by name, rear sting first, then side/nose sting.
+
+    A scale's name is its value as the note prints it (``data/models.csv``), so the scale
+    of :func:`body` and of the figure data reads as in the note.
+    """
     m = _models()
-    return m["scale.rear_sting"] if scale == "0.117" else m["scale.side_and_nose_sting"]
+    return {f"{m[key]:g}": m[key] for key in ("scale.rear_sting", "scale.side_and_nose_sting")}
+
+
+def _scale_factor(scale: str) -> float:
+    """Model scale of the rear-sting or side/nose-sting models, by name (p. 4)."""
+    return _model_scales()[scale]
 
 
 def _reference(model: str) -> SphereCone:
@@ -196,7 +208,7 @@ def body(model: str, scale: str = "full", base_diameter_in: float | None = None)
         Pass ``alternative_full_scale_base_diameter_in`` for the sensitivity study.
     """
     check_choice("model", model, MODELS)
-    check_choice("scale", scale, SCALES)
+    check_choice("scale", scale, ("full", *_model_scales()))
     d_in = _models()["full_scale_base_diameter_in"] if base_diameter_in is None else float(
         check_greater("base_diameter_in", base_diameter_in, 0.0))
     ref = _reference(model)
@@ -253,7 +265,7 @@ def implied_full_scale_diameter_in(callout_in: float, model: str, scale: str, wh
         moment centre at the Table I c.g. in body diameters).
     """
     check_choice("model", model, MODELS)
-    check_choice("scale", scale, ("0.117", "0.102"))
+    check_choice("scale", scale, tuple(_model_scales()))
     check_choice("what", what, ("length", "base_diameter", "cg"))
     callout_in = check_greater("callout_in", callout_in, 0.0)
     factor = _scale_factor(scale)

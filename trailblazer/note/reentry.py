@@ -370,8 +370,9 @@ def scenario_toml(model: str, theory: dict, *, cn_factor: float | None = None,
     velocity = vec([inputs.longitudinal_velocity_ft_s, inputs.yaw_plane_velocity_ft_s,
                     inputs.pitch_plane_velocity_ft_s])
     air = medium("air")
-    label = {"model1": "model 1 (bluntness 0.660) with nozzle and antenna",
-             "model2": "model 2 (bluntness 0.324) with nozzle"}[model]
+    bluntness = load_values("models")[f"{model}.bluntness"]
+    label = (f"model {model[-1]} (bluntness {bluntness:.3f}) with "
+             + {"model1": "nozzle and antenna", "model2": "nozzle"}[model])
     readings = "\n".join(f"#   {name} = {reading}: {words}"
                          for name, reading, words in primary_readings(model))
     return f"""# Reentry of the Trailblazer II {label}, NASA TN D-2786 pp. 8-9.

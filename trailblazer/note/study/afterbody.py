@@ -35,7 +35,12 @@ from trailblazer.flow.gasdynamics import cp_max
 from trailblazer.geometry.mesh import PANEL_MESH, revolve
 from trailblazer.geometry.shapes import Configuration, FlaredSkirt
 from trailblazer.note import bodies, reentry
-from trailblazer.note.aerodynamics import CA_TIE_RTOL, EFFECT_THRESHOLD, SCAN_STEP_DEG
+from trailblazer.note.aerodynamics import (
+    CA_TIE_RTOL,
+    EFFECT_THRESHOLD,
+    SCAN_STEP_DEG,
+    ca_order_angles_deg,
+)
 from trailblazer.note.conditions import medium
 from trailblazer.validate import check_choice
 
@@ -194,7 +199,7 @@ def near_base_outputs(model: str, reading: str, lip_radius_over_base_radius: flo
                              float(alpha), n_around, n_along)
 
     out = {}
-    for a_end in (180.0, 174.0):
+    for a_end in ca_order_angles_deg():     # the note's angles of its |CA| orderings (p. 7)
         ca = {name: at(name, a_end)[1] for name in which}
         out[f"ca_at_{a_end:g}"] = ca
         out[f"abs_ca_order_at_{a_end:g}"] = order_by_magnitude(ca, rtol=CA_TIE_RTOL)

@@ -40,8 +40,8 @@ RUN_OUTPUTS = {
     "reynolds_per_ft_at_air_mach": "Reynolds number per ft at the air tunnel's Mach number",
     "reynolds_per_ft_at_helium_mach": "Reynolds number per ft at the helium tunnel's Mach number",
     "reynolds_per_ft_at_tunnel_equivalent_mach": "Reynolds number per ft where the body passes "
-                                                 "M 17.4, the flight Mach number the note "
-                                                 "matches to the helium tunnel's Re/ft",
+                                                 "the flight Mach number the note matches to "
+                                                 "the helium tunnel's Re/ft (p. 4)",
     "final_altitude_ft": "altitude where the run ended, ft",
     "initial_total_alpha_deg": "total angle of attack at the start, deg",
     "left_table": "1 if the total angle left the 0-30 deg table, else 0",
