@@ -103,9 +103,12 @@ NOTE_FACTS = note_facts()
 
 
 def _quotes(text: str, fact: float) -> bool:
-    """True if ``text`` quotes ``fact`` as a number (not inside a longer number or a name)."""
+    """True if ``text`` quotes ``fact`` as a number (not inside a longer number or a name).
+
+    A decimal fact is found with trailing zeros too: "0.660" quotes the bluntness 0.66.
+    """
     token = f"{fact:g}"
-    for match in re.finditer(re.escape(token), text):
+    for match in re.finditer(re.escape(token) + ("0*" if "." in token else ""), text):
         before = text[match.start() - 1] if match.start() else " "
         after = text[match.end()] if match.end() < len(text) else " "
         if not (before.isalnum() or before in "._") and not (after.isalnum() or after == "_"):
@@ -212,10 +215,12 @@ def test_the_study_statements_quote_no_fact_of_the_note():
 
 def test_the_checker_finds_a_typed_fact():
     # The literal test must not pass vacuously: a typed Mach number, an integer angle of the
-    # note and a caption are caught; a docstring, 16.8, 6.85, a claim id and a key are not.
+    # note, a caption and a fact printed with a trailing zero are caught; a docstring, 16.8,
+    # 6.85, 0.6601, a claim id and a key are not.
     tree = ast.parse('"""At M = 6.8."""\nmach = 6.8\nx = 16.8 + 6.85\ncap = "M 21.2, air"\n'
-                     'a = 174\nk = "C57"\nkey = "ca_at_174"\n')
-    assert [v for _, v in _literal_facts(tree)] == [6.8, "M 21.2, air", 174]
+                     'a = 174\nk = "C57"\nkey = "ca_at_174"\nb = "bluntness 0.660"\n'
+                     'c = "0.6601"\n')
+    assert [v for _, v in _literal_facts(tree)] == [6.8, "M 21.2, air", 174, "bluntness 0.660"]
 
 
 def test_a_fact_typed_into_a_module_fails_the_layout_test(tmp_path, monkeypatch):
