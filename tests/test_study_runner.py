@@ -1,5 +1,6 @@
 """A tiny study: identical on 1 and 2 joblib workers and on a Dask LocalCluster; resumable."""
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -310,3 +311,26 @@ def test_study_on_local_workers_and_on_a_dask_scheduler_stores_the_same_numbers(
     assert conf and any(a[k] for k in conf), "no Morris confidence interval to compare"
     differ = [k for k in a if k != "result.seconds" and not _same(a[k], b[k])]
     assert differ == [], differ[:10]
+
+
+def test_a_motion_task_gives_its_runs_one_atmosphere_object_per_reading(monkeypatch):
+    # run_batch samples every distinct atmosphere object on its grid (9 001 nodes in
+    # Python), so runs of one reading must share one object: 30 objects for 30 runs made
+    # the study four times slower per run
+    from trailblazer.note.study import motion_task
+
+    seen = []
+    monkeypatch.setattr(motion_task, "run_batch",
+                        lambda cases, **kw: seen.append(cases) or [None] * len(cases))
+    monkeypatch.setattr(motion_task, "run_outputs", lambda rec, thresholds: {})
+    names = ["ardc1959", "us1976", "ardc1959", "ardc1959", "us1976"]
+    items = [(f"run{i}", _FakeCase()) for i in range(len(names))]
+    motion_task.motion_task(names, items, (0.004, 40000.0, 0.016), 40000.0, (10.0,))
+    atmospheres = [case.atmosphere for case in seen[0]]
+    assert len({id(a) for a in atmospheres}) == 2
+    assert [a.name for a in atmospheres] == names
+
+
+@dataclasses.dataclass(frozen=True)
+class _FakeCase:
+    atmosphere: object = None

@@ -29,7 +29,8 @@ def motion_task(names, items, steps, floor_ft, thresholds) -> dict:
     names : list of str
         Atmosphere reading of each run (``"ardc1959"`` or ``"us1976"``).
     items : list of (str, BatchCase)
-        Run key and case (its ``atmosphere`` is replaced by the named one).
+        Run key and case (its ``atmosphere`` is replaced by the named one, one object
+        per name).
     steps : tuple of float
         ``(step_s, slow_below_ft, slow_step_s)``, s, ft, s.
     floor_ft : float
@@ -37,7 +38,10 @@ def motion_task(names, items, steps, floor_ft, thresholds) -> dict:
     thresholds : tuple of float
         Antenna onset angles, deg.
     """
-    cases = [replace(case, atmosphere=ATMOSPHERES[name]())
+    # one atmosphere object per reading: run_batch samples each distinct object once
+    # (9 001 grid nodes), so an object per run would sample the same table once per run
+    made = {name: ATMOSPHERES[name]() for name in sorted(set(names))}
+    cases = [replace(case, atmosphere=made[name])
              for (_, case), name in zip(items, names, strict=True)]
     step_s, slow_below_ft, slow_step_s = steps
     records = run_batch(cases, step_s=step_s, floor_ft=floor_ft, thresholds_deg=thresholds,
