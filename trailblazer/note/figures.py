@@ -469,6 +469,8 @@ def tornado_panel(ax, key, result, tornado):
         The readings drawn as bars, top to bottom (empty when there is no value at the
         primary reading or no reading moves it).
     """
+    from matplotlib.ticker import MaxNLocator
+
     from trailblazer.note.study.analysis import tolerance_scale
     from trailblazer.note.study.register import reading_words
 
@@ -501,6 +503,8 @@ def tornado_panel(ax, key, result, tornado):
     # 8 pt at 11 in wide: about 10 px on the book's 968-px column
     ax.set_yticks(range(len(labels)), labels, fontsize=8)
     ax.tick_params(axis="x", labelsize=8)
+    # at most four ticks: five-digit altitudes in ft ran together in the narrow panels
+    ax.xaxis.set_major_locator(MaxNLocator(nbins=3))
     span = list(rows["value"]) + [base] + [v for v in (lo, hi) if math.isfinite(v)]
     pad = 0.08 * (max(span) - min(span) or abs(base) or 1.0)
     left, right = min(span) - pad, max(span) + pad
