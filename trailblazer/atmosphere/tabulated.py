@@ -46,9 +46,12 @@ __all__ = [
     "save_us1976_table",
 ]
 
-#: The US 1976 columns of :class:`US1976`'s default grid (10 m from -1 000 to 81 000 m):
-#: ``ambiance`` 1.3.1's ``Atmosphere(h)`` temperature, pressure, density and speed of sound,
-#: rows altitude, T, p, rho, a (SI), saved by :func:`save_us1976_table`.
+#: The file, beside this module, of the US 1976 columns of :class:`US1976`'s default grid
+#: (10 m from -1 000 to 81 000 m): ``ambiance`` 1.3.1's ``Atmosphere(h)`` temperature,
+#: pressure, density and speed of sound, rows altitude, T, p, rho, a (SI), saved by
+#: :func:`save_us1976_table`.
+#:
+#: :meta hide-value:
 US1976_TABLE = Path(__file__).with_name("us1976_ambiance_10m.npy")
 _US1976_DEFAULT = (10.0, 81000.0)
 
@@ -181,7 +184,7 @@ def _us1976_from_ambiance(step_m, top_m):
     return np.array([h, atm.temperature, atm.pressure, atm.density, atm.speed_of_sound])
 
 
-def save_us1976_table(path=US1976_TABLE) -> Path:
+def save_us1976_table(path=None) -> Path:
     """Write :data:`US1976_TABLE` (or ``path``) from ``ambiance``; return the path.
 
     Run again after an upgrade of ``ambiance`` changes its values (the test comparing the
@@ -189,7 +192,7 @@ def save_us1976_table(path=US1976_TABLE) -> Path:
 
         python -c "from trailblazer.atmosphere.tabulated import save_us1976_table as s; s()"
     """
-    path = Path(path)
+    path = US1976_TABLE if path is None else Path(path)
     np.save(path, _us1976_from_ambiance(*_US1976_DEFAULT), allow_pickle=False)
     return path
 
