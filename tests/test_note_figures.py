@@ -147,9 +147,12 @@ def test_fig4_plate_has_one_panel_per_photograph_angle():
     try:
         shown = [a for a in fig.axes if a.axison]
         assert len(shown) == sum(len(angles) for _, angles in rows)
-        for configuration, alpha in failed:
-            sel = panels[(panels.configuration == configuration) & (panels.alpha_deg == alpha)]
-            assert fig4.shock_meets_body(sel)
+        # the red frames are exactly the panels where the shock meets the body (model 1 has
+        # one: with nozzle and antenna at 147 deg), no more and no fewer
+        meets = {(c, a) for c, angles in rows for a in angles
+                 if fig4.shock_meets_body(panels[(panels.configuration == c)
+                                                 & (panels.alpha_deg == a)])}
+        assert meets and set(failed) == meets
         assert fig.get_suptitle() == "plate"
     finally:
         plt.close(fig)

@@ -17,20 +17,25 @@ from trailblazer.motion.integrate import SimulationError  # noqa: E402
 from trailblazer.note import motion_plots, reentry  # noqa: E402
 
 
-def _history(mean=5.0, amplitude=3.0):
-    """A made-up run: the total angle oscillates between mean -/+ amplitude at every altitude."""
+def _history(mean=5.0, amplitude=3.0, growth_per_ft=0.0):
+    """A made-up run: the total angle oscillates about ``mean`` with an amplitude of
+    ``amplitude + growth_per_ft * h`` (deg) at altitude h (ft)."""
     h = np.linspace(250000.0, 0.0, 200001)
+    swing = amplitude + growth_per_ft * h
     return pd.DataFrame({"altitudeMsl_ft": h,
-                         "totalAngleOfAttack_deg": mean + amplitude * np.cos(2 * np.pi * h / 5e3),
+                         "totalAngleOfAttack_deg": mean + swing * np.cos(2 * np.pi * h / 5e3),
                          "dynamicPressure_lbf_ft2": 1e3 * np.exp(-((h - 6e4) / 3e4) ** 2)})
 
 
 def test_sensitivity_row_reads_the_envelope_at_80000_ft():
-    row = reentry.sensitivity_row("model1", "baseline", _history)
+    # the swing grows by 1 deg per 100 000 ft, so only the envelope read at 80 000 ft is
+    # 5 +- 3.8 deg; the largest angle is at the top, 5 + 3 + 2.5 deg
+    row = reentry.sensitivity_row("model1", "baseline",
+                                  lambda: _history(growth_per_ft=1e-5))
     assert row["status"] == "ok" and row["variant"] == "baseline"
-    assert row["envelope_max_deg_80kft"] == pytest.approx(8.0, abs=1e-6)
-    assert row["envelope_min_deg_80kft"] == pytest.approx(2.0, abs=1e-6)
-    assert row["max_total_alpha_deg"] == pytest.approx(8.0, abs=1e-9)
+    assert row["envelope_max_deg_80kft"] == pytest.approx(8.8, abs=1e-3)
+    assert row["envelope_min_deg_80kft"] == pytest.approx(1.2, abs=1e-3)
+    assert row["max_total_alpha_deg"] == pytest.approx(10.5, abs=1e-6)
 
 
 @pytest.mark.parametrize("exc", [SimulationError("density below zero"),

@@ -73,23 +73,31 @@ def test_afterbody_statements_find_the_known_maxima_trims_and_orderings():
 
 
 def test_convergence_results_give_second_order_for_errors_in_one_over_n():
+    # each coefficient converges at its own rate in the facet count N (CN ~ N^-1/2, CA ~
+    # N^-1, Cm ~ N^-3/2), so reading another coefficient than CA gives another order than
+    # CA's 2 in the facet size h ~ N^-1/2
     meshes = [(24, 12), (48, 24), (96, 48)]
+    power = {"CN": 0.5, "CA": 1.0, "Cm": 1.5}
     rows = []
     for m, scale in (("model1", 1.0), ("model2", 3.0)):
         for a, b in meshes:
             n_faces = 2 * a * b
             for k in ("CN", "CA", "Cm"):
                 rows.append({"model": m, "coefficient": k, "n_around": a, "n_along": b,
-                             "n_faces": n_faces, "max_rel_error": scale * 10.0 / n_faces})
+                             "n_faces": n_faces,
+                             "max_rel_error": scale * 10.0 / n_faces ** power[k]})
     out = panel_study.convergence_results(pd.DataFrame(rows), meshes, (48, 24), ("model1",
                                                                                "model2"))
     assert out["observed_order_ca"] == {"model1": pytest.approx(2.0, rel=1e-12),
                                         "model2": pytest.approx(2.0, rel=1e-12)}
-    assert out["max_rel_error_finest"] == pytest.approx(3.0 * 10.0 / (2 * 96 * 48))
-    assert out["max_rel_error_figure_mesh"] == pytest.approx(3.0 * 10.0 / (2 * 48 * 24))
+    # the largest error on a mesh is model 2's CN, the slowest to converge
+    assert out["max_rel_error_finest"] == pytest.approx(3.0 * 10.0 / (2 * 96 * 48) ** 0.5)
+    assert out["max_rel_error_figure_mesh"] == pytest.approx(3.0 * 10.0 / (2 * 48 * 24) ** 0.5)
     assert out["meshes"] == ["24x12", "48x24", "96x48"] and out["figure_mesh"] == "48x24"
     assert out["model2"]["n_faces"] == [576, 2304, 9216]
     assert out["model1"]["max_rel_error_CA"] == pytest.approx([10 / 576, 10 / 2304, 10 / 9216])
+    assert out["model1"]["max_rel_error_Cm"] == pytest.approx(
+        [10 / n ** 1.5 for n in (576, 2304, 9216)])
 
 
 def test_exact_shadow_results_take_the_figure_mesh_and_leave_the_body_out_of_the_median():
@@ -124,11 +132,15 @@ def test_exact_shadow_results_take_the_figure_mesh_and_leave_the_body_out_of_the
 
 
 def test_onset_results_read_the_finest_mesh_last():
+    # the finest mesh's onset is the last row, not the largest, and every input is distinct
     onset = pd.DataFrame({"n_around": [24, 48], "n_along": [12, 24],
-                          "antenna_onset_alpha_deg": [19.5, 19.8],
+                          "antenna_onset_alpha_deg": [19.9, 19.6],
                           "antenna_onset_centroid_rule_alpha_deg": [22.0, 21.0]})
-    out = panel_study.onset_results(onset, extrapolated_deg=20.0, free_stream_bound_deg=19.8,
+    out = panel_study.onset_results(onset, extrapolated_deg=20.0, free_stream_bound_deg=18.0,
                                     physical_boundary_deg=10.8)
     assert out["onset_meshes"] == ["24x12", "48x24"]
-    assert out["antenna_onset_alpha_deg_finest"] == 19.8
+    assert out["antenna_onset_alpha_deg_finest"] == 19.6
+    assert out["antenna_onset_alpha_deg_by_mesh"] == [19.9, 19.6]
     assert out["antenna_onset_centroid_rule_alpha_deg_by_mesh"] == [22.0, 21.0]
+    assert (out["antenna_onset_alpha_deg_extrapolated"], out["free_stream_shadow_boundary_deg"],
+            out["physical_boundary_angle_deg"]) == (20.0, 18.0, 10.8)

@@ -50,7 +50,16 @@ def test_flow_limits_against_closed_forms():
     theta = math.radians(load_values("models")["model1.half_angle_deg"])
     limits = law_study.flow_limits("air")
     cp_max = limits["cp_max"]
-    assert 1.8 < cp_max < 2.0
+    # Rayleigh's pitot formula: stagnation pressure behind a normal shock over p_inf
+    g, m = air.gamma, air.mach
+    pitot = (((g + 1) ** 2 * m * m / (4 * g * m * m - 2 * (g - 1))) ** (g / (g - 1))
+             * (1 - g + 2 * g * m * m) / (g + 1))
+    assert cp_max == pytest.approx(2 / (g * m * m) * (pitot - 1), rel=1e-12)
+    # Prandtl-Meyer: the largest turn from M to vacuum is nu_max - nu(M)
+    k = math.sqrt((g + 1) / (g - 1))
+    nu = k * math.atan(math.sqrt(m * m - 1) / k) - math.atan(math.sqrt(m * m - 1))
+    assert limits["max_expansion_turn_deg"] == pytest.approx(
+        math.degrees(math.pi / 2 * (k - 1) - nu), rel=1e-12)
     assert limits["cone_cp_impact"] == pytest.approx(2 * math.sin(theta) ** 2, rel=1e-12)
     assert limits["cone_cp_modified"] == pytest.approx(cp_max * math.sin(theta) ** 2,
                                                        rel=1e-12)
@@ -61,8 +70,25 @@ def test_flow_limits_against_closed_forms():
                 math.degrees(theta), rel=1e-12)
     assert limits["base_cp"] == pytest.approx(-1 / air.mach**2, rel=1e-12)
     assert limits["vacuum_cp"] == pytest.approx(-2 / (air.gamma * air.mach**2), rel=1e-12)
-    # a cone keeps its shock attached to larger angles than a wedge
-    assert limits["max_cone_angle_deg"] > limits["max_wedge_angle_deg"] > 0
+    # the largest attached wedge angle: the maximum over the shock angle of the theta-beta-M
+    # relation; a cone keeps its shock attached to larger angles than a wedge
+    from scipy.optimize import minimize_scalar
+
+    def deflection(beta):
+        return math.atan(2 / math.tan(beta) * (m * m * math.sin(beta) ** 2 - 1)
+                         / (m * m * (g + math.cos(2 * beta)) + 2))
+
+    best = minimize_scalar(lambda b: -deflection(b), bounds=(math.asin(1 / m), math.pi / 2),
+                           method="bounded", options={"xatol": 1e-12})
+    assert limits["max_wedge_angle_deg"] == pytest.approx(math.degrees(-best.fun), rel=1e-8)
+    assert limits["max_cone_angle_deg"] > limits["max_wedge_angle_deg"]
+    # the tangent-wedge Cp of the 9-deg generator: the oblique shock of that deflection,
+    # Cp = 4 (M^2 sin^2(beta) - 1) / ((gamma + 1) M^2) on the weak branch
+    from scipy.optimize import brentq
+
+    beta = brentq(lambda b: deflection(b) - theta, math.asin(1 / m), best.x, xtol=1e-15)
+    assert limits["cone_cp_wedge"] == pytest.approx(
+        4 * (m * m * math.sin(beta) ** 2 - 1) / ((g + 1) * m * m), rel=1e-9)
 
 
 def test_effect_sentence_words_follow_the_sign_of_the_change():
@@ -115,6 +141,14 @@ def test_tunnel_results_against_the_isentropic_closed_forms(name):
     assert out["static_temperature_K"] == pytest.approx(t, rel=1e-12)
     assert out["velocity_ft_s"] == pytest.approx(
         m * math.sqrt(g * gas.gas_constant_J_kg_K * t) / FT, rel=1e-12)
+    # p = p0 (T / T0)^(g / (g - 1)); Re/ft = rho V / mu(T) with the medium's default law
+    from trailblazer.flow.transport import viscosity
+
+    p = cond.stagnation_pressure_Pa * (t / cond.stagnation_temperature_K) ** (g / (g - 1))
+    assert out["static_pressure_Pa"] == pytest.approx(p, rel=1e-12)
+    rho = p / (gas.gas_constant_J_kg_K * t)
+    re_per_ft = rho * out["velocity_ft_s"] * FT / float(viscosity(gas.name, t)) * FT
+    assert out["reynolds_per_ft"] == pytest.approx(re_per_ft, rel=1e-12)
     low, high = out["reynolds_per_ft_mach_band"]
     assert low > out["reynolds_per_ft"] > high
     note_re = load_values("test_conditions")[f"{name}.reynolds_per_ft"]
@@ -218,3 +252,16 @@ def test_chapter_results_keep_the_study_and_key_claims_by_id():
     assert out["design_points"] == 3 and out["factorial_design"] == ""
     assert out["fast"] is False and out["source"] == "here"
     assert out["sensitivity"] == {"C1": {"low": 1.0}}
+
+
+def test_batch_gap_summary_takes_the_true_median_of_the_claimed_statements():
+    # four claimed statements: the median of an even count is the mean of the middle two
+    # (0.2 and 0.4), not the upper one; the statement without a claim (gap 9) is left out
+    from trailblazer.note.study.tables import batch_gap_summary
+
+    gaps = {"m1_damped_envelope_80kft": 0.1, "m1_undamped_envelope_80kft": 0.4,
+            "m1_damped_neck": 0.2, "m1_undamped_neck": 0.8, "m1_antenna_never_exposed": 9.0}
+    out = batch_gap_summary({"batch_gap_tolerances": gaps})
+    assert out["median"] == pytest.approx(0.3, rel=1e-15)
+    assert (out["worst"], out["worst_key"]) == (0.8, "m1_undamped_neck")
+    assert out["worst_description"].startswith("model 1 undamped")
