@@ -286,8 +286,7 @@ def model_results(model: str, laws: dict, tables: dict, near_zero: dict, sweep: 
 
 
 #: The configurations as the text of notebook 07 names them in the ``|CA|`` orderings.
-ORDER_WORDS = {"body": "body alone", "nozzle": "with nozzle",
-               "nozzle_antenna": "with nozzle and antenna"}
+ORDER_WORDS = bodies.CONFIGURATION_WORDS
 
 
 def ordering_in_words(order: str) -> str:

@@ -35,6 +35,7 @@ from trailblazer.validate import check_choice, check_greater, check_open_interva
 __all__ = [
     "MODELS",
     "CONFIGURATIONS",
+    "CONFIGURATION_WORDS",
     "SCALES",  # noqa: F822 (module __getattr__)
     "MODEL1",  # noqa: F822 (module __getattr__)
     "MODEL2",  # noqa: F822 (module __getattr__)
@@ -56,6 +57,9 @@ __all__ = [
 
 MODELS = ("model1", "model2")
 CONFIGURATIONS = ("body", "nozzle", "nozzle_antenna")
+#: Each configuration in words, as panel titles, captions and the ``|CA|`` orderings name it.
+CONFIGURATION_WORDS = {"body": "body alone", "nozzle": "with nozzle",
+                       "nozzle_antenna": "with nozzle and antenna"}
 #: ``SCALES``, read on first access: ``"full"`` and the two wind-tunnel model scales as the
 #: note prints them (p. 4, rear sting and side/nose sting), e.g. ``body(model, SCALES[1])``.
 #: Readings of the 19.8-deg boundary angle (``boundary_reading`` of the register).
@@ -304,7 +308,7 @@ def full_scale_geometry(model: str) -> dict:
         "tangency_x_over_base_diameter": b.tangency_x / b.base_diameter,
         "length_ft": b.length,
         "cg_over_length": moment_center_x(model) / b.length,
-        "cg_over_diameter": moment_center_x(model) / b.base_diameter,
+        "cg_over_diameter": moment_center_body_diameters(model),
         "cg_ft": moment_center_x(model),
         "cg_ft_alternative_diameter": moment_center_x(model, base_diameter_in=d_alt),
         "full_scale_base_diameter_ft": b.base_diameter,

@@ -101,7 +101,8 @@ def _draw_sting(ax, model, mount, length, big_r, xcg, w):
         ax.text(-0.45 * length, w + 0.05 * big_r, "sting", fontsize=6, ha="center")
     else:
         ax.plot([0, 1.2 * cx], [0, 0], "k-.", lw=0.5)
-        ax.text(0.95 * cx, 0.3 * big_r, "sting 9.00 deg off\nnose centre line", fontsize=6,
+        ax.text(0.95 * cx, 0.3 * big_r,
+                f"sting {bodies.MODEL2.half_angle_deg:.2f} deg off\nnose centre line", fontsize=6,
                 ha="center")
     return 1.08 * length
 
@@ -171,7 +172,7 @@ def model_drawing(ax, model, scale, mount, number, callouts):
     ax.plot([b.tangency_x] * 2, [b.tangency_radius, -1.12 * big_r], "k:", lw=0.5, zorder=4)
     ax.text(b.tangency_x, -1.15 * big_r, f"tangency x = {b.tangency_x:.3f}", fontsize=6,
             ha="right" if mount == "side" else "left", va="top")
-    ax.text(0.72 * length, 0.86 * big_r, "9.00 deg", fontsize=6, zorder=4)
+    ax.text(0.72 * length, 0.86 * big_r, f"{b.half_angle_deg:.2f} deg", fontsize=6, zorder=4)
     style = dict(transform=ax.transAxes, fontsize=6, color=NOTE_COLOR, style="italic",
                  va="bottom", ha="left")
     if others:
@@ -310,9 +311,8 @@ def scale_bar(ax, limits, length_ft=1.0):
 FIG4_COLORS = {"background": "#8c8c8c", "body": "#141414", "impact": "#fff2a8",
                "shadow": "#d0d0d0"}
 
-#: What each configuration of Fig. 3 is called in the panels' titles and captions.
-CONFIGURATION_WORDS = {"body": "body alone", "nozzle": "with nozzle",
-                       "nozzle_antenna": "with nozzle and antenna"}
+#: What each configuration is called in the panels' titles and captions.
+CONFIGURATION_WORDS = bodies.CONFIGURATION_WORDS
 
 
 def _frame_panel(ax, color, text):

@@ -32,7 +32,8 @@ import numpy as np
 
 from trailblazer.aero import panel
 from trailblazer.aero.body_laws import sphere_cone_laws
-from trailblazer.aero.pressure_laws import PRESETS, LawSet
+from trailblazer.aero.newtonian import impact_cp
+from trailblazer.aero.pressure_laws import PRESETS, LawSet, wake_cp
 from trailblazer.aero.stability import local_maxima_deg, search_maximum, slope_per_rad
 from trailblazer.flow import local_inclination
 from trailblazer.geometry.mesh import PANEL_MESH
@@ -185,14 +186,16 @@ def flow_limits(medium: str = "air") -> dict:
     fluid = conditions.medium(medium)
     mach, gamma = fluid.mach, fluid.gamma
     half_angle = bodies.body("model1").half_angle_deg
-    cp_max = laws("note", medium).cp_max
+    note_laws = laws("note", medium)
+    cp_max = note_laws.cp_max
+    sin_half = np.sin(np.radians(half_angle))
     return {
         "cp_max": cp_max,
         "max_cone_angle_deg": np.degrees(local_inclination.max_cone_angle(mach, gamma)),
         "max_wedge_angle_deg": np.degrees(local_inclination.max_wedge_angle(mach, gamma)),
         "max_expansion_turn_deg": np.degrees(local_inclination.max_expansion_turn(mach, gamma)),
         "vacuum_cp": local_inclination.vacuum_cp(mach, gamma),
-        "base_cp": -1.0 / mach**2,
+        "base_cp": float(wake_cp("base_pressure", (), note_laws)),   # -1/M^2 (1 - g/2 rule)
         "impact_exceeds_stagnation_above_deg": np.degrees(np.arcsin(np.sqrt(cp_max / 2.0))),
         "impact_exceeds_stagnation_alpha_deg": (np.degrees(np.arcsin(np.sqrt(cp_max / 2.0)))
                                                 - half_angle),
@@ -200,8 +203,8 @@ def flow_limits(medium: str = "air") -> dict:
                                                                    mach, gamma),
         "cone_cp_wedge": local_inclination.tangent_wedge_cp(np.radians(half_angle), mach,
                                                            gamma),
-        "cone_cp_impact": 2.0 * np.sin(np.radians(half_angle)) ** 2,
-        "cone_cp_modified": cp_max * np.sin(np.radians(half_angle)) ** 2,
+        "cone_cp_impact": float(impact_cp(sin_half, 2.0)),
+        "cone_cp_modified": float(impact_cp(sin_half, cp_max)),
     }
 
 

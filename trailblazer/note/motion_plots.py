@@ -17,6 +17,8 @@ import math
 import numpy as np
 import pandas as pd
 
+from trailblazer.note.study.outputs import EVALUATION_ALTITUDE_FT
+
 __all__ = ["AERO_PANELS", "aero_line_rows", "draw_aero_lines", "draw_precession_cone",
            "draw_envelope_figure"]
 
@@ -224,8 +226,9 @@ def draw_envelope_figure(data: pd.DataFrame, case_styles: dict, case_labels: dic
     q = data[data.quantity == "dynamic_pressure_lbf_ft2"]
     top.plot(q.value, q.altitude_ft, "C3-.", label="dynamic pressure (Cmq of Table I)")
     ax.axhline(floor_ft, color="C2", ls=":", lw=1.2, label=f"end of the runs, {floor_text} ft")
-    ax.axhline(8e4, color="0.8", lw=0.8)
-    ax.text(19.6, 8.2e4, "80 000 ft (p. 9)", fontsize=7, color="0.4", ha="right")
+    ax.axhline(EVALUATION_ALTITUDE_FT, color="0.8", lw=0.8)
+    ax.text(19.6, EVALUATION_ALTITUDE_FT + 2e3, f"{EVALUATION_ALTITUDE_FT:,.0f} ft (p. 9)"
+            .replace(",", " "), fontsize=7, color="0.4", ha="right")
     ax.text(19.6, floor_ft + 2e3, f"runs end {floor_text} ft above the ground", fontsize=7,
             color="C2", ha="right")
     ax.axvline(boundary_deg, color="0.6", lw=0.8)

@@ -20,7 +20,7 @@ import numpy as np
 from trailblazer.motion.envelope import summary
 from trailblazer.motion.integrate import SimulationError
 from trailblazer.note.flight import envelope_neck, stated_flight_numbers
-from trailblazer.note.reentry import fly
+from trailblazer.note.reentry import engine_stop, fly
 from trailblazer.note.study.outputs import EVALUATION_ALTITUDE_FT, RUN_OUTPUTS
 from trailblazer.note.study.trajectories import simulation
 
@@ -103,7 +103,7 @@ def engine_task(point: dict, model: str, damped: bool, rtol: float, floor_ft: fl
     try:
         history = fly(sim, dense=True)
     except (SimulationError, ValueError) as exc:
-        if isinstance(exc, ValueError) and "above the aerodynamic table" not in str(exc):
+        if not engine_stop(exc):
             raise
         out = dict.fromkeys(RUN_OUTPUTS, math.nan) | {"left_table": 1.0}
         return out | {f"exposure_altitude_ft.{float(a):g}": math.nan for a in thresholds_deg}

@@ -7,6 +7,7 @@ Plain pandas DataFrames built from ``data/reconstruction.csv`` and a study's res
 from __future__ import annotations
 
 import hashlib
+import statistics
 
 import pandas as pd
 
@@ -17,7 +18,8 @@ from trailblazer.note.study.sensitivity import GEOMETRY_CLAIMS
 from trailblazer.note.study.statements import statements
 
 __all__ = ["register_table", "antenna_table", "summary_table", "feasible_table",
-           "tornado_rows", "register_digest", "geometry_sensitivity_table", "chapter_results"]
+           "tornado_rows", "register_digest", "geometry_sensitivity_table", "chapter_results",
+           "batch_gap_summary"]
 
 
 def register_digest() -> str:
@@ -137,6 +139,26 @@ def geometry_sensitivity_table(entries: dict) -> pd.DataFrame:
 #: The entries of a study's feasible set that the chapter's results keep, per group.
 FEASIBLE_KEYS = ("statements", "best_count", "best", "all_reproduced_by", "never_reproduced",
                  "reproduced_somewhere")
+
+
+def batch_gap_summary(engine_primary: dict) -> dict:
+    """How far the batch integrator's primary values are from the engine's, in tolerances.
+
+    Over the statements with a claim in the register (the one without a claim is left out):
+    the ``median`` (the mean of the two middle values for an even count), the ``worst`` gap
+    and the ``worst_key`` and ``worst_description`` of its statement.
+
+    Parameters
+    ----------
+    engine_primary : dict
+        A study result's ``engine_primary`` entry (its ``batch_gap_tolerances``: statement
+        key -> gap in tolerances of that statement).
+    """
+    claimed = {s.key: s for s in statements() if s.claim_id is not None}
+    gaps = {k: v for k, v in engine_primary["batch_gap_tolerances"].items() if k in claimed}
+    worst = max(gaps, key=gaps.get)
+    return {"median": statistics.median(gaps.values()), "worst": gaps[worst],
+            "worst_key": worst, "worst_description": claimed[worst].description}
 
 
 def chapter_results(result: dict, sensitivity_entries: dict, source: str, fast: bool) -> dict:
