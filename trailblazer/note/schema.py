@@ -107,6 +107,8 @@ FILE_RULES: dict[str, tuple[tuple[str, Expectation], ...]] = {
         ("*mach*", _positive("1")),
         ("*.stagnation_pressure", _positive("atm")),
         ("*.stagnation_temperature", Expectation("F", -459.67, math.inf, low_open=True)),
+        ("helium.stagnation_temperature_other_reading",
+         Expectation("F", -459.67, math.inf, low_open=True)),
         ("*reynolds_per_ft*", _positive("1/ft")),
         ("angle_of_attack_accuracy", Expectation("deg", 0.0)),
         ("*.alpha_max", Expectation("deg", 0.0, 180.0)),
