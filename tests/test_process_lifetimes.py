@@ -224,6 +224,9 @@ def test_ctrl_c_of_a_study_is_one_line_and_leaves_no_worker(tmp_path):   # Y17
         proc.kill()
     assert popen.returncode == 130, err[-2000:]
     assert "Traceback" not in err and "KeyboardInterrupt" not in err, err[-2000:]
-    assert err.strip().splitlines()[-1].startswith("study interrupted: finished batches are "
-                                                   "kept in the cache")
+    # loky's resource tracker (its own process, sharing stderr) may warn after we exit about
+    # a temporary folder it could not remove; that warning is not the study's output (seen
+    # once in four CI runs): the study's own last line is the one-line message
+    ours = [line for line in err.strip().splitlines() if "resource_tracker" not in line]
+    assert ours[-1].startswith("study interrupted: finished batches are kept in the cache")
     assert not alive, [p.pid for p in alive]
