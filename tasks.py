@@ -51,8 +51,15 @@ def ensure_environment() -> None:
     if not PYTHON.exists():
         print(f"creating the virtual environment {VENV.name}/ ...", flush=True)
         venv.EnvBuilder(with_pip=True).create(VENV)
-    if STAMP.exists() and STAMP.read_text() == _fingerprint():
-        return
+    if not (STAMP.exists() and STAMP.read_text() == _fingerprint()):
+        _install()
+    # the engine compiled ahead of time (trailblazer/motion/engine_core.py): a fraction of a
+    # second to start a simulation instead of Numba's and SciPy's imports; without it (no
+    # C compiler) the engine compiles on first use, with the same numbers
+    _run([str(PYTHON), "-m", "trailblazer.motion.engine_core"])
+
+
+def _install() -> None:
     print("installing requirements.txt and the package (first run only) ...", flush=True)
     steps = [
         [str(PYTHON), "-m", "pip", "install", "--quiet", "--upgrade", "pip"],

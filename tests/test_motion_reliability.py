@@ -342,9 +342,13 @@ def test_output_is_replaced_atomically(tmp_path, capsys):
     assert fresh.stat().st_mode & 0o777 == 0o666 & ~umask
 
 
-def test_O7_interrupt_leaves_previous_output(tmp_path):
-    """Ctrl-C during a run: rc 130, one line, the previous output untouched."""
-    scenario = _write(tmp_path, without_line(MODEL1, "altitude_floor_ft"), "long.toml")
+def test_interrupt_leaves_previous_output(tmp_path):
+    """Ctrl-C during a run: rc 130, one line, the previous output untouched.
+
+    The run is made long enough (to the ground at rtol 1e-13: several seconds) that the
+    signal arrives while the compiled integrator runs."""
+    text = sub(without_line(MODEL1, "altitude_floor_ft"), "rtol = 1e-08", "rtol = 1e-13")
+    scenario = _write(tmp_path, text, "long.toml")
     out = tmp_path / "out.csv"
     out.write_text("previous")
     env = dict(os.environ, PYTHONPATH=str(ROOT))
@@ -355,7 +359,7 @@ def test_O7_interrupt_leaves_previous_output(tmp_path):
     time.sleep(0.5)
     proc.send_signal(signal.SIGINT)
     err = proc.communicate(timeout=60)[1]
-    assert proc.returncode == 130
+    assert proc.returncode == 130, err[-2000:]
     assert "interrupted; nothing written" in err and "Traceback" not in err
     assert out.read_text() == "previous"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["long.toml", "out.csv"]

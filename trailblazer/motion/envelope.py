@@ -76,12 +76,13 @@ def yaw_envelope(altitude_ft, total_alpha_deg):
 
 def _angle_and_altitude(sim, data, dense, time_s):
     """Total angle of attack (deg) and altitude (ft) of the dense solution at ``time_s``."""
-    from trailblazer.motion import kernels
+    from trailblazer.motion import kernel_data as kernels
+    from trailblazer.motion.engine_core import load
 
     t = np.atleast_1d(np.asarray(time_s, dtype=float))
     states = np.ascontiguousarray(dense(t).T.reshape(t.size, 13))
     work = np.zeros((t.size, kernels.WORK_SIZE))
-    bad = kernels.table(t, states, data, work)
+    bad = load().table(t, states, data, work)
     if bad >= 0:
         raise ValueError(f"the state at t = {t[bad]:.6g} s is outside the models of "
                          f"{sim.name!r} (kernel status)")

@@ -315,7 +315,7 @@ def initial_state_vector(planet: Planet, initial: InitialState):
     return np.concatenate([r, v, q, np.asarray(initial.body_rate_wrt_inertial_rad_s)])
 
 
-def _altitude(planet, time_s, r_eci):
+def position_altitude(planet, time_s, r_eci):
     """Height above the ellipsoid of an ECI position at ``time_s``, m.
 
     ``r_eci`` holds three numbers (a list of floats is the fastest).
@@ -326,11 +326,33 @@ def _altitude(planet, time_s, r_eci):
     return height_from_ecef(planet, r_ecef)
 
 
+def status_error(sim, status, time_s, y, ext, work) -> Exception:
+    """The engine's error for a nonzero kernel ``status`` at ``(time_s, y)``.
+
+    ``ext`` and ``work`` are the kernel's arrays of the failing call. For an altitude the
+    atmosphere refuses and an angle above the aerodynamic table, the model's own call raises
+    its error here; otherwise the error is returned for the caller to raise.
+    """
+    from trailblazer.motion import kernel_data as kd
+
+    if status == kd.NON_FINITE:
+        return SimulationError(f"non-finite state at t = {time_s:.6f} s: {np.asarray(y).tolist()}")
+    if status == kd.NEGATIVE_DENSITY:
+        return SimulationError(
+            f"atmosphere {getattr(sim.atmosphere, 'name', '?')} returned density "
+            f"{ext[0]} at altitude {work[kd.W.H]:.1f} m (t = {time_s:.6f} s)")
+    if status == kd.OUTSIDE_ATMOSPHERE:
+        ambient(sim.atmosphere, work[kd.W.H])      # raises the model's own error
+    if status == kd.ABOVE_TABLE:
+        sim.aero.coefficients(work[kd.W.ALPHA], work[kd.W.MACH])   # raises
+    return SimulationError(f"right-hand side status {status} at t = {time_s:.6f} s")
+
+
 def right_hand_side(sim: Simulation, air: bool = False):
     """``f(time_s, y) -> dy/dt`` of ``sim``: the compiled kernel with the engine's errors.
 
     ``f.work`` holds the kernel's intermediate values of the last call (gravity, DCM,
-    altitude, air, loads; :class:`~trailblazer.motion.kernels.W`); with ``air`` true the air
+    altitude, air, loads; :class:`~trailblazer.motion.kernel_data.W`); with ``air`` true the air
     is evaluated even for a model without aerodynamics (for the time-history outputs).
 
     Raises
@@ -348,17 +370,7 @@ def right_hand_side(sim: Simulation, air: bool = False):
     rhs, empty = kernels.rhs, np.empty
 
     def failed(status, time_s, y):
-        if status == kernels.NON_FINITE:
-            raise SimulationError(f"non-finite state at t = {time_s:.6f} s: {y.tolist()}")
-        if status == kernels.NEGATIVE_DENSITY:
-            raise SimulationError(
-                f"atmosphere {getattr(sim.atmosphere, 'name', '?')} returned density "
-                f"{ext[0]} at altitude {work[kernels.W.H]:.1f} m (t = {time_s:.6f} s)")
-        if status == kernels.OUTSIDE_ATMOSPHERE:
-            ambient(sim.atmosphere, work[kernels.W.H])      # raises the model's own error
-        if status == kernels.ABOVE_TABLE:
-            sim.aero.coefficients(work[kernels.W.ALPHA], work[kernels.W.MACH])   # raises
-        raise SimulationError(f"right-hand side status {status} at t = {time_s:.6f} s")
+        raise status_error(sim, status, time_s, y, ext, work)
 
     if not kernels.is_external(data) and not air:
         def f(time_s, y):
@@ -474,6 +486,12 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0,
         time and the quantity). For the runaway rate, the atmosphere top and an integrator
         failure, ``exc.result`` holds the time history up to the stop.
     """
+    from trailblazer.motion import kernel_data
+
+    if sim.integrator.method == "DOP853" and not kernel_data.is_external(kernel_data.pack(sim)):
+        from trailblazer.motion.stepping import fly_compiled
+
+        return fly_compiled(sim, progress, progress_interval_s, dense)
     from trailblazer.motion import kernels
 
     planet = sim.planet
@@ -515,9 +533,9 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0,
             raise SimulationError(
                 f"{sim.name}: stopped after {settings.max_steps} integrator steps at "
                 f"t = {t:.6g} s of duration_s = {sim.duration_s:g} s (step budget max_steps; "
-                f"altitude {_altitude(planet, t, y[0:3]):.1f} m)")
+                f"altitude {position_altitude(planet, t, y[0:3]):.1f} m)")
         if progress is not None and t >= next_report[0]:
-            progress(float(t), _altitude(planet, t, y[0:3]))
+            progress(float(t), position_altitude(planet, t, y[0:3]))
             next_report[0] = t + progress_interval_s
         return 1.0
     events.append(step_watch)
@@ -547,7 +565,7 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0,
 
     if not solution.success:
         last = (f" (last output row t = {time_s[-1]:.6g} s, altitude "
-                f"{_altitude(planet, time_s[-1], state[-1, 0:3]):.1f} m, speed "
+                f"{position_altitude(planet, time_s[-1], state[-1, 0:3]):.1f} m, speed "
                 f"{np.linalg.norm(state[-1, 3:6]):.1f} m/s, |omega| "
                 f"{np.linalg.norm(state[-1, 10:13]):.4g} rad/s; the model may be diverging, "
                 "e.g. a negative axial-force coefficient is a thrust)") if time_s.size else ""

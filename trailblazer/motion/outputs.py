@@ -17,8 +17,9 @@ from trailblazer.atmosphere.tabulated import (
     Vacuum,
     ambient,
 )
-from trailblazer.motion import kernels, rigidbody
+from trailblazer.motion import kernel_data, rigidbody
 from trailblazer.motion.aero import total_angle_of_attack
+from trailblazer.motion.engine_core import load
 from trailblazer.motion.integrate import right_hand_side
 from trailblazer.motion.planet import dcm_eci_to_ecef, dcm_ned_to_ecef, geodetic_from_ecef
 from trailblazer.units import FT, KNOT, LBF, LBF_FT2, RANKINE, SLUG_FT3
@@ -70,12 +71,13 @@ COLUMNS = {
 
 
 def _work_rows(sim, t, y):
-    """The kernel's ``work`` (gravity, DCM, air, loads; :class:`~trailblazer.motion.kernels.W`)
+    """The kernel's ``work`` (gravity, DCM, air, loads; :class:`~trailblazer.motion.kernel_data.W`)
     of every row, (n, WORK_SIZE): one compiled loop, or row by row for external models."""
-    data = kernels.pack(sim)
-    out = np.zeros((t.size, kernels.WORK_SIZE))
-    if not kernels.is_external(data):
-        bad = kernels.table(t, y, data, out)
+    data = kernel_data.pack(sim)
+    out = np.zeros((t.size, kernel_data.WORK_SIZE))
+    if not kernel_data.is_external(data):
+        bad = load().table(np.ascontiguousarray(t, dtype=float),
+                           np.ascontiguousarray(y, dtype=float), data, out)
         if bad >= 0:        # the engine's error for that row (SimulationError, ValueError)
             right_hand_side(sim, air=True)(t[bad], y[bad])
         return out
@@ -146,7 +148,7 @@ def time_history_columns(result) -> dict:
     v_ned = np.einsum("nji,nj->ni", c_ne, np.einsum("nij,nj->ni", c_ie, v_rel_eci))
     n = t.size
     work = _work_rows(sim, t, y)
-    W = kernels.W
+    W = kernel_data.W
     c_bi = work[:, W.C:W.C + 9].reshape(n, 3, 3)                      # body -> ECI
     c_bn = np.einsum("nji,njk,nkl->nil", c_ne, c_ie, c_bi)             # body -> NED
     yaw, pitch, roll = rigidbody.euler_321_from_dcm(c_bn)
