@@ -21,9 +21,9 @@ then runs each in its own process (JSBSim with all four integrators set to Adams
 being zero) and prints the CPU time (user + system) of each process and their ratio, and
 the largest differences over the common output instants before the floor: altitude (goal
 0.1 ft), total angle of attack (goal 1e-3 deg) and JSBSim's geodetic latitude against the
-engine's. It also times the floor of any engine process (:data:`FLOOR_SCRIPT`: NumPy,
-``scipy.integrate`` and Numba imported, one cached compiled function called), which no
-change to the engine's own code can go below.
+engine's. It also times the floor of any engine process (:data:`FLOOR_SCRIPT`: NumPy and the
+compiled engine loaded) and says whether the engine ran compiled ahead of time (built by
+``tasks.py``; see :mod:`trailblazer.motion.engine_core`) or by Numba's JIT.
 """
 
 from __future__ import annotations
@@ -47,17 +47,11 @@ SCENARIO = ROOT / "scenarios" / "trailblazer_model1.toml"
 #: 3 AB2, 4 AB3, 5 AB4).
 ADAMS_BASHFORTH_4 = 5
 #: What every engine process pays before it integrates anything.
-FLOOR_SCRIPT = """import numba
-import numpy as np
-import scipy.integrate  # noqa: F401
+FLOOR_SCRIPT = """import numpy as np
 
+from trailblazer.motion.engine_core import load
 
-@numba.njit(cache=True)
-def total(x):
-    return x.sum()
-
-
-total(np.ones(3))
+print(load().ahead_of_time)
 """
 
 
@@ -279,10 +273,11 @@ def main(argv=None) -> int:
                               "-o", str(ours_csv), "-q"], env)
         cpu_jsbsim = _cpu_of([sys.executable, str(Path(__file__).resolve()), "--dt",
                               str(args.dt), "--jsbsim-child", str(work), str(jsb_csv)], env)
-        # the floor of any engine run: NumPy, SciPy's integrators and Numba imported and
-        # one cached compiled function called (its cache written by a first, untimed run)
+        # the floor of any engine run: NumPy and the compiled engine loaded (a first,
+        # untimed run writes Numba's cache when the engine is not built ahead of time)
         (work / "floor.py").write_text(FLOOR_SCRIPT)
-        subprocess.run([sys.executable, str(work / "floor.py")], check=True, env=env)
+        ahead = subprocess.run([sys.executable, str(work / "floor.py")], check=True, env=env,
+                               capture_output=True, text=True).stdout.strip()
         cpu_floor = _cpu_of([sys.executable, str(work / "floor.py")], env)
         import pandas as pd
 
@@ -304,8 +299,9 @@ def main(argv=None) -> int:
     print(f"  CPU (user+sys) of one process each: engine {cpu_engine:.2f} s, JSBSim "
           f"{cpu_jsbsim:.2f} s; engine / JSBSim = {cpu_engine / cpu_jsbsim:.2f} "
           f"(goal <= 1); load average {os.getloadavg()[0]:.1f}")
-    print(f"  floor: a process importing NumPy, scipy.integrate and Numba and calling one "
-          f"cached compiled function: {cpu_floor:.2f} s ({cpu_floor / cpu_jsbsim:.2f} x JSBSim)")
+    kind = "ahead of time" if ahead == "True" else "by Numba's JIT (not built ahead of time)"
+    print(f"  engine compiled {kind}; floor (a process loading NumPy and the engine): "
+          f"{cpu_floor:.2f} s ({cpu_floor / cpu_jsbsim:.2f} x JSBSim)")
     print(f"  {len(i)} common instants to t = {end:.3f} s: max |dh| {dh.max():.4f} ft "
           f"(goal 0.1), max |d alpha_t| {da.max():.5f} deg (goal 1e-3), max |d latitude| "
           f"{dlat_ft.max():.4f} ft")

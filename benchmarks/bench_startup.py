@@ -4,8 +4,8 @@ Whole-process CPU seconds (user + system of the child) of ``python -m trailblaze
 (goal 0.5 s), ``python -c "import trailblazer"`` and ``python -m trailblazer simulate
 scenarios/nesc_case01.toml`` (goal 1 s), best of ``--repeat`` runs. With ``--old-root DIR``
 the same commands run first with the package of another checkout (on ``PYTHONPATH``) and the
-new/old ratios are printed. Numba's compiled functions are cached in ``__pycache__``; the
-first run of a checkout compiles them (run once before timing).
+new/old ratios are printed. The engine is compiled ahead of time by ``tasks.py``; without
+that build Numba compiles it on the first run of a checkout (run once before timing).
 
 Run: python benchmarks/bench_startup.py [--old-root ../old-checkout] [--repeat 3]
 """

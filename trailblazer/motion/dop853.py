@@ -167,7 +167,7 @@ def _stage_sum(K, a, s, h, y, out):
 def _step(y, yold, f, K, ynew, ytmp, atol, A, B, C, E3, E5, data, ext, work, reals, ints):
     """One accepted step from ``reals[R_T]``: ``y``, ``f``, ``K`` advanced; a status.
 
-    Returns 0, :data:`STEP_TOO_SMALL` or :data:`RHS_FAILED`. ``yold`` keeps the step's start.
+    Returns 0, ``STEP_TOO_SMALL`` or ``RHS_FAILED``. ``yold`` keeps the step's start.
     """
     t = reals[R_T]
     rtol, max_step, t_bound = reals[R_RTOL], reals[R_MAX_STEP], reals[R_T_BOUND]
@@ -317,12 +317,13 @@ def _root(k, a, b, F, t_old, t_new, yold, data, reals, ints, ytmp, g):
 @numba.njit(cache=True, error_model="numpy")
 def advance(y, yold, f, K, ynew, ytmp, atol, A, B, C, E3, E5, D, data, ext, work, g, gnew,
             t_eval, out_t, out_y, y_event, dense_t, dense_y, dense_F, reals, ints):
-    """Step on until the run ends or Python is needed; returns why (:data:`FINISHED` ...).
+    """Step on until the run ends or Python is needed; returns why (``FINISHED`` ...).
 
     Each accepted step: its interpolant when wanted (every step with ``ints[I_DENSE]``, into
     ``dense_*``), the events, the step budget, the output instants it holds (``out_t``,
-    ``out_y``), then :data:`EVENT` (``reals[R_T_EVENT]``, ``ints[I_EVENT]``, ``y_event``),
-    :data:`FINISHED`, or :data:`PROGRESS` when the next progress time is passed.
+    ``out_y``), then ``EVENT`` (``reals[R_T_EVENT]``, ``ints[I_EVENT]``, ``y_event``),
+    ``FINISHED``, or ``PROGRESS`` when the next progress time is passed (the codes of
+    :mod:`~trailblazer.motion.dop853_slots`).
     """
     F, scratch = np.empty((N_POWER, N)), np.empty(N_EVENTS)
     while True:

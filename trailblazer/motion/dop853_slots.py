@@ -1,5 +1,8 @@
-"""Slots and codes shared by the compiled integrator (:mod:`~trailblazer.motion.dop853`) and
-its Python driver (:mod:`~trailblazer.motion.stepping`); no compiler needed to read them."""
+"""Slots and return codes shared by the compiled integrator and its Python driver.
+
+:mod:`~trailblazer.motion.dop853` (compiled) and :mod:`~trailblazer.motion.stepping` (the
+Python around it) both read these; this module needs no compiler.
+"""
 
 # Slots of ``reals``.
 (R_T, R_H_ABS, R_T_BOUND, R_RTOL, R_MAX_STEP, R_NEXT_REPORT, R_INTERVAL, R_MAX_RATE,

@@ -1,4 +1,4 @@
-"""A flight on the compiled DOP853 (:mod:`~trailblazer.motion.dop853`): the Python around it.
+"""A flight on the compiled DOP853 integrator: the Python around one compiled call.
 
 :func:`fly_compiled` is what :func:`trailblazer.motion.integrate.simulate` runs for every
 scenario whose models the kernel evaluates itself and whose method is DOP853 (the default):
@@ -29,7 +29,7 @@ class DenseSolution:
     """The continuous solution of a compiled run: the steps' DOP853 interpolants.
 
     Called like ``scipy.integrate.OdeSolution``: ``sol(t)`` is the state (13,) at a time, or
-    (13, n) at n times, between :attr:`t_min` and :attr:`t_max`; :attr:`ts` are the
+    (13, n) at n times, between ``t_min`` and ``t_max``; ``ts`` are the
     breakpoints (steps, the last one the stop).
     """
 
