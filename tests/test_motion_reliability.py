@@ -16,7 +16,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pandas as pd
@@ -345,8 +344,8 @@ def test_output_is_replaced_atomically(tmp_path, capsys):
 def test_interrupt_leaves_previous_output(tmp_path):
     """Ctrl-C during a run: rc 130, one line, the previous output untouched.
 
-    The run is made long enough (to the ground at rtol 1e-13: several seconds) that the
-    signal arrives while the compiled integrator runs."""
+    The run is long (to the ground at rtol 1e-13: about a second of the compiled
+    integrator) and the signal goes at its second progress line, so it arrives mid-run."""
     text = sub(without_line(MODEL1, "altitude_floor_ft"), "rtol = 1e-08", "rtol = 1e-13")
     scenario = _write(tmp_path, text, "long.toml")
     out = tmp_path / "out.csv"
@@ -354,9 +353,9 @@ def test_interrupt_leaves_previous_output(tmp_path):
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     proc = subprocess.Popen([sys.executable, "-m", "trailblazer", "simulate", str(scenario),
                              "-o", str(out)], stderr=subprocess.PIPE, text=True, env=env)
-    line = proc.stderr.readline()            # first progress line: the run has started
-    assert PROGRESS in line, line
-    time.sleep(0.5)
+    for _ in range(2):                       # the second progress line: the run is going
+        line = proc.stderr.readline()
+        assert PROGRESS in line, line
     proc.send_signal(signal.SIGINT)
     err = proc.communicate(timeout=60)[1]
     assert proc.returncode == 130, err[-2000:]

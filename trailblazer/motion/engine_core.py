@@ -38,7 +38,10 @@ __all__ = ["COEFFICIENTS", "coefficients", "save_coefficients", "source_hash", "
            "build", "module_name", "is_built", "main"]
 
 HERE = Path(__file__).resolve().parent
-#: Hairer's DOP853 coefficients, as written by :func:`save_coefficients`.
+#: Hairer's DOP853 coefficients, as written by :func:`save_coefficients`
+#: (``dop853_coefficients.npz`` beside this module).
+#:
+#: :meta hide-value:
 COEFFICIENTS = HERE / "dop853_coefficients.npz"
 #: The files the compiled functions are made of.
 SOURCES = ("kernel_data.py", "kernels.py", "dop853_slots.py", "dop853.py")

@@ -54,6 +54,13 @@ __all__ = [
     "right_hand_side",
     "air_relative",
     "simulate",
+    "output_instants",
+    "make_result",
+    "budget_error",
+    "failure_error",
+    "stop_error",
+    "status_error",
+    "position_altitude",
 ]
 
 
@@ -452,6 +459,60 @@ def derivatives(time_s, y, sim: Simulation):
     return entry[1](time_s, np.asarray(y, dtype=float))
 
 
+def output_instants(sim) -> np.ndarray:
+    """The planned output times: 0, ``output_step_s``, ... and ``duration_s`` itself."""
+    n_out = output_rows(sim.duration_s, sim.output_step_s) - 1
+    # k * step can round past the duration (e.g. 99 000 * 1e-5 s > 0.99 s): held at it
+    t_eval = np.minimum(np.arange(n_out + 1) * sim.output_step_s, sim.duration_s)
+    if t_eval[-1] < sim.duration_s - 1e-12:
+        t_eval = np.append(t_eval, sim.duration_s)
+    return t_eval
+
+
+def make_result(sim, time_s, state, status, n_function_evaluations, dense=None):
+    """A :class:`SimulationResult` with the quaternion of every row normalised."""
+    rows = np.array(state, dtype=float)
+    if rows.size:
+        rows[:, 6:10] /= np.linalg.norm(rows[:, 6:10], axis=1, keepdims=True)
+    return SimulationResult(sim, time_s, rows, status, int(n_function_evaluations), dense)
+
+
+def budget_error(sim, time_s, y) -> SimulationError:
+    """The error of a run stopped by its step budget at ``(time_s, y)``."""
+    return SimulationError(
+        f"{sim.name}: stopped after {sim.integrator.max_steps} integrator steps at "
+        f"t = {time_s:.6g} s of duration_s = {sim.duration_s:g} s (step budget max_steps; "
+        f"altitude {position_altitude(sim.planet, time_s, list(y[0:3])):.1f} m)")
+
+
+def failure_error(sim, message, time_s, state, result) -> SimulationError:
+    """The error of an integrator failure (``message``), naming the last output row."""
+    last = (f" (last output row t = {time_s[-1]:.6g} s, altitude "
+            f"{position_altitude(sim.planet, time_s[-1], state[-1, 0:3]):.1f} m, speed "
+            f"{np.linalg.norm(state[-1, 3:6]):.1f} m/s, |omega| "
+            f"{np.linalg.norm(state[-1, 10:13]):.4g} rad/s; the model may be diverging, "
+            "e.g. a negative axial-force coefficient is a thrust)") if len(time_s) else ""
+    return SimulationError(f"{sim.name}: integrator failed: {message}{last}",
+                           result if len(time_s) else None)
+
+
+def stop_error(sim, status, time_s, result):
+    """The error of an event that ends a run abnormally (runaway rates, the atmosphere's
+    top) at ``time_s``, holding ``result``; None for the other stops."""
+    if status == "runaway rates":
+        return SimulationError(
+            f"{sim.name}: body rate exceeded max_rate_rad_s = "
+            f"{sim.integrator.max_rate_rad_s} rad/s at t = {time_s:.4f} s (runaway rates)",
+            result)
+    if status == "atmosphere top":
+        top = getattr(sim.atmosphere, "altitude_range_m", (-math.inf, math.inf))[1]
+        return SimulationError(
+            f"{sim.name}: climbed through the top of atmosphere "
+            f"{getattr(sim.atmosphere, 'name', '?')!r} ({top:.0f} m) at "
+            f"t = {time_s:.4f} s", result)
+    return None
+
+
 def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0,
              dense: bool = False) -> SimulationResult:
     """Integrate ``sim`` from t = 0 to ``duration_s`` or the first altitude event.
@@ -530,21 +591,14 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0,
     def step_watch(t, y, *_):
         steps[0] += 1
         if steps[0] > settings.max_steps + 1:
-            raise SimulationError(
-                f"{sim.name}: stopped after {settings.max_steps} integrator steps at "
-                f"t = {t:.6g} s of duration_s = {sim.duration_s:g} s (step budget max_steps; "
-                f"altitude {position_altitude(planet, t, y[0:3]):.1f} m)")
+            raise budget_error(sim, t, y)
         if progress is not None and t >= next_report[0]:
             progress(float(t), position_altitude(planet, t, y[0:3]))
             next_report[0] = t + progress_interval_s
         return 1.0
     events.append(step_watch)
 
-    n_out = output_rows(sim.duration_s, sim.output_step_s) - 1
-    # k * step can round past the duration (e.g. 99 000 * 1e-5 s > 0.99 s): held at it
-    t_eval = np.minimum(np.arange(n_out + 1) * sim.output_step_s, sim.duration_s)
-    if t_eval[-1] < sim.duration_s - 1e-12:
-        t_eval = np.append(t_eval, sim.duration_s)
+    t_eval = output_instants(sim)
 
     from scipy.integrate import solve_ivp
 
@@ -557,20 +611,11 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0,
     time_s, state = solution.t, solution.y.T
 
     def result(status):
-        rows = state.copy()
-        if rows.size:
-            rows[:, 6:10] /= np.linalg.norm(rows[:, 6:10], axis=1, keepdims=True)
-        return SimulationResult(sim, time_s, rows, status, int(solution.nfev),
-                                solution.sol if dense else None)
+        return make_result(sim, time_s, state, status, solution.nfev,
+                           solution.sol if dense else None)
 
     if not solution.success:
-        last = (f" (last output row t = {time_s[-1]:.6g} s, altitude "
-                f"{position_altitude(planet, time_s[-1], state[-1, 0:3]):.1f} m, speed "
-                f"{np.linalg.norm(state[-1, 3:6]):.1f} m/s, |omega| "
-                f"{np.linalg.norm(state[-1, 10:13]):.4g} rad/s; the model may be diverging, "
-                "e.g. a negative axial-force coefficient is a thrust)") if time_s.size else ""
-        raise SimulationError(f"{sim.name}: integrator failed: {solution.message}{last}",
-                              result("integrator failed") if time_s.size else None)
+        raise failure_error(sim, solution.message, time_s, state, result("integrator failed"))
     status = "completed"
     for event, (t_ev, y_ev) in zip(events, zip(solution.t_events, solution.y_events,
                                                strict=True), strict=True):
@@ -581,14 +626,7 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0,
             if time_s.size == 0 or t_ev[0] > time_s[-1]:
                 time_s = np.append(time_s, t_ev[0])
                 state = np.vstack([state, y_ev[0]])
-            if event is runaway:
-                raise SimulationError(
-                    f"{sim.name}: body rate exceeded max_rate_rad_s = "
-                    f"{settings.max_rate_rad_s} rad/s at t = {t_ev[0]:.4f} s (runaway rates)",
-                    result(status))
-            if status == "atmosphere top":
-                raise SimulationError(
-                    f"{sim.name}: climbed through the top of atmosphere "
-                    f"{getattr(sim.atmosphere, 'name', '?')!r} ({top:.0f} m) at "
-                    f"t = {t_ev[0]:.4f} s", result(status))
+            error = stop_error(sim, status, float(t_ev[0]), result(status))
+            if error is not None:
+                raise error
     return result(status)

@@ -50,7 +50,7 @@ class DenseSolution:
 def run_arrays(sim, dense):
     """The run's settings and working arrays, as :func:`~trailblazer.motion.dop853.advance`
     takes them."""
-    from trailblazer.motion.integrate import initial_state_vector, output_rows
+    from trailblazer.motion.integrate import initial_state_vector, output_instants
 
     settings = sim.integrator
     reals, ints = np.zeros(s.N_REALS), np.zeros(s.N_INTS, dtype=np.int64)
@@ -63,11 +63,7 @@ def run_arrays(sim, dense):
     if math.isfinite(top):
         ints[s.I_HAS_TOP], reals[s.R_TOP] = 1, top
     ints[s.I_MAX_STEPS], ints[s.I_DENSE] = settings.max_steps, int(dense)
-    n_out = output_rows(sim.duration_s, sim.output_step_s) - 1
-    # k * step can round past the duration (e.g. 99 000 * 1e-5 s > 0.99 s): held at it
-    t_eval = np.minimum(np.arange(n_out + 1) * sim.output_step_s, sim.duration_s)
-    if t_eval[-1] < sim.duration_s - 1e-12:
-        t_eval = np.append(t_eval, sim.duration_s)
+    t_eval = output_instants(sim)
     capacity = 512 if dense else 0
     vec = [np.zeros(13) for _ in range(5)]
     y = np.array(initial_state_vector(sim.planet, sim.initial), dtype=float)
@@ -109,10 +105,12 @@ def fly_compiled(sim, progress=None, progress_interval_s: float = 1.0, dense: bo
     """
     from trailblazer.motion.engine_core import coefficients, load
     from trailblazer.motion.integrate import (
-        SimulationError,
-        SimulationResult,
+        budget_error,
+        failure_error,
+        make_result,
         position_altitude,
         status_error,
+        stop_error,
     )
 
     engine = load()
@@ -157,46 +155,24 @@ def fly_compiled(sim, progress=None, progress_interval_s: float = 1.0, dense: bo
     nfev = int(ints[s.I_NFEV])
 
     def result(status):
-        rows = state.copy()
-        if rows.size:
-            rows[:, 6:10] /= np.linalg.norm(rows[:, 6:10], axis=1, keepdims=True)
-        return SimulationResult(sim, time_s, rows, status, nfev, solution)
+        return make_result(sim, time_s, state, status, nfev, solution)
 
-    t = float(reals[s.R_T])
     if code == s.RHS_FAILED:
         raise status_error(sim, int(ints[s.I_RHS_STATUS]), float(reals[s.R_T_FAIL]),
                            a["ytmp"], a["ext"], a["work"])
     if code == s.STEP_BUDGET:
-        settings = sim.integrator
-        raise SimulationError(
-            f"{sim.name}: stopped after {settings.max_steps} integrator steps at "
-            f"t = {t:.6g} s of duration_s = {sim.duration_s:g} s (step budget max_steps; "
-            f"altitude {position_altitude(planet, t, y[0:3].tolist()):.1f} m)")
+        raise budget_error(sim, float(reals[s.R_T]), y)
     if code == s.STEP_TOO_SMALL:
-        last = (f" (last output row t = {time_s[-1]:.6g} s, altitude "
-                f"{position_altitude(planet, time_s[-1], state[-1, 0:3]):.1f} m, speed "
-                f"{np.linalg.norm(state[-1, 3:6]):.1f} m/s, |omega| "
-                f"{np.linalg.norm(state[-1, 10:13]):.4g} rad/s; the model may be diverging, "
-                "e.g. a negative axial-force coefficient is a thrust)") if n_out else ""
-        raise SimulationError(
-            f"{sim.name}: integrator failed: Required step size is less than spacing "
-            f"between numbers.{last}", result("integrator failed") if n_out else None)
+        raise failure_error(sim, "Required step size is less than spacing between numbers.",
+                            time_s, state, result("integrator failed"))
     if code == s.FINISHED:
         return result("completed")
-    t_event, fired = float(reals[s.R_T_EVENT]), int(ints[s.I_EVENT])
+    t_event = float(reals[s.R_T_EVENT])
     if n_out == 0 or t_event > time_s[-1]:
         time_s = np.append(time_s, t_event)
         state = np.vstack([state, a["y_event"]])
-    status = _STATUS[fired]
-    if fired == s.RUNAWAY:
-        raise SimulationError(
-            f"{sim.name}: body rate exceeded max_rate_rad_s = "
-            f"{sim.integrator.max_rate_rad_s} rad/s at t = {t_event:.4f} s (runaway rates)",
-            result(status))
-    if fired == s.TOP:
-        top = reals[s.R_TOP]
-        raise SimulationError(
-            f"{sim.name}: climbed through the top of atmosphere "
-            f"{getattr(sim.atmosphere, 'name', '?')!r} ({top:.0f} m) at "
-            f"t = {t_event:.4f} s", result(status))
+    status = _STATUS[int(ints[s.I_EVENT])]
+    error = stop_error(sim, status, t_event, result(status))
+    if error is not None:
+        raise error
     return result(status)
