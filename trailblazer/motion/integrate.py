@@ -1,4 +1,4 @@
-"""Equations of motion and their integration (SciPy ``solve_ivp``) with stop events and guards.
+"""Equations of motion and their integration (compiled DOP853) with stop events and guards.
 
 State vector (SI), following the flat structure of NASA TN D-641 (the note's ref. 16) but
 with a quaternion instead of Euler angles so that no attitude is singular:
@@ -12,9 +12,14 @@ about principal axes. The air moves with the rotating planet plus an optional wi
 (:mod:`~trailblazer.motion.wind`); aerodynamic forces see the air-relative velocity.
 
 The right-hand side is one compiled function, :func:`trailblazer.motion.kernels.rhs`, for
-every model of a scenario; :func:`derivatives` and :func:`simulate` call it through
-:func:`right_hand_side`, which turns its status into the engine's errors and fills in the
-models the kernel does not know (a user's atmosphere, wind or aerodynamic class).
+every model of a scenario. :func:`simulate` integrates it with the compiled DOP853 of
+:mod:`~trailblazer.motion.dop853` (a whole flight in one call,
+:func:`~trailblazer.motion.stepping.fly_compiled`) when the kernel knows every model and the
+method is DOP853; otherwise, for a user's atmosphere, wind or aerodynamic class or another
+method, with SciPy's ``solve_ivp`` through :func:`right_hand_side`, which turns the kernel's
+status into the engine's errors and fills in the models the kernel does not know. Both
+paths stop, report and fail with the same events and messages (:func:`budget_error`,
+:func:`failure_error`, :func:`stop_error`, :func:`status_error`).
 """
 
 from __future__ import annotations
@@ -274,9 +279,10 @@ def start_problems(sim) -> list:
 class SimulationResult:
     """Output of :func:`simulate`: time (s), state rows (n, 13), why it stopped, solver stats.
 
-    ``dense`` is the integrator's continuous solution (``scipy.integrate.OdeSolution``: the
-    state at any time between 0 and the end) when :func:`simulate` was asked for it, else
-    None; :func:`trailblazer.motion.envelope.dense_envelope` reads it.
+    ``dense`` is the integrator's continuous solution (the state at any time between 0 and
+    the end: a :class:`~trailblazer.motion.stepping.DenseSolution`, or SciPy's
+    ``OdeSolution`` on the ``solve_ivp`` path, called the same way) when :func:`simulate`
+    was asked for it, else None; :func:`trailblazer.motion.envelope.dense_envelope` reads it.
     """
 
     simulation: Simulation
