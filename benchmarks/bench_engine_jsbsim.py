@@ -238,9 +238,10 @@ def run_jsbsim(root: Path, ic: dict, dt: float, duration: float, out_step: float
 
 
 def _cpu_of(command, env=None) -> float:
-    """User + system CPU seconds of one child process running ``command``."""
+    """User + system CPU seconds of one child process running ``command`` (its standard
+    output discarded; its errors shown)."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    subprocess.run(command, check=True, cwd=ROOT, env=env)
+    subprocess.run(command, check=True, cwd=ROOT, env=env, stdout=subprocess.DEVNULL)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
