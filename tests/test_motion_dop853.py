@@ -21,7 +21,12 @@ from scipy.integrate._ivp.common import select_initial_step
 
 from trailblazer.motion import dop853_slots as s
 from trailblazer.motion import engine_core, stepping
-from trailblazer.motion.integrate import initial_state_vector, right_hand_side, simulate
+from trailblazer.motion.integrate import (
+    initial_state_vector,
+    output_instants,
+    right_hand_side,
+    simulate,
+)
 from trailblazer.motion.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -35,8 +40,6 @@ def _scenario(name, **changes):
 def _reference(sim, dense=False):
     """solve_ivp's DOP853 on the same right-hand side, outputs and floor event."""
     st = sim.integrator
-    n = int(np.floor(sim.duration_s / sim.output_step_s + 1e-9))
-    t_eval = np.minimum(np.arange(n + 1) * sim.output_step_s, sim.duration_s)
     events = []
     if sim.altitude_floor_m is not None:
         from trailblazer.motion import kernels
@@ -49,8 +52,16 @@ def _reference(sim, dense=False):
         events.append(floor)
     return solve_ivp(right_hand_side(sim), (0.0, sim.duration_s),
                      initial_state_vector(sim.planet, sim.initial), method="DOP853",
-                     t_eval=t_eval, rtol=st.rtol, atol=st.atol_vector(),
+                     t_eval=output_instants(sim), rtol=st.rtol, atol=st.atol_vector(),
                      max_step=st.max_step_s, events=events or None, dense_output=dense)
+
+
+def _rows(solution):
+    rows = solution.y.T.copy()
+    if solution.t_events is not None and len(solution.t_events[0]):
+        rows = np.vstack([rows, solution.y_events[0]])
+    rows[:, 6:10] /= np.linalg.norm(rows[:, 6:10], axis=1, keepdims=True)
+    return rows
 
 
 def test_tableau_is_hairers_as_scipy_holds_it():
@@ -99,24 +110,13 @@ def test_flight_agrees_with_solve_ivp(name, tolerance):
     about 1e-5 of their amplitude, so the two differ by that much)."""
     sim = _scenario(name)
     ours, ref = simulate(sim), _reference(sim)
-    rows = ref.y.T
+    rows = _rows(ref)
     if ref.t_events is not None and len(ref.t_events[0]):
         assert ours.time_s[-1] == pytest.approx(ref.t_events[0][0], rel=1e-8)
-        rows = np.vstack([rows, ref.y_events[0]])
     assert ours.state.shape == rows.shape
-    rows = rows.copy()
-    rows[:, 6:10] /= np.linalg.norm(rows[:, 6:10], axis=1, keepdims=True)
     scale = np.maximum(np.abs(rows).max(axis=0), 1e-300)
     assert np.max(np.abs(ours.state - rows) / scale) < tolerance
     assert ours.n_function_evaluations <= 1.05 * ref.nfev
-
-
-def _rows(solution):
-    rows = solution.y.T.copy()
-    if solution.t_events is not None and len(solution.t_events[0]):
-        rows = np.vstack([rows, solution.y_events[0]])
-    rows[:, 6:10] /= np.linalg.norm(rows[:, 6:10], axis=1, keepdims=True)
-    return rows
 
 
 def test_model1_is_as_accurate_as_solve_ivp():

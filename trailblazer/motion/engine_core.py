@@ -25,7 +25,6 @@ import hashlib
 import importlib
 import os
 import platform
-import shutil
 import sys
 import tempfile
 from importlib.metadata import PackageNotFoundError, version
@@ -184,10 +183,7 @@ def build(directory: Path = HERE, quiet: bool = False) -> Path:
         os.replace(built, target)
     for old in Path(directory).glob("_engine_*"):
         if old.name != target.name:
-            if old.is_dir():
-                shutil.rmtree(old, ignore_errors=True)
-            else:
-                old.unlink(missing_ok=True)
+            old.unlink(missing_ok=True)
     _LOADED.pop(True, None)
     return target
 

@@ -76,18 +76,18 @@ def yaw_envelope(altitude_ft, total_alpha_deg):
 
 def _angle_and_altitude(sim, data, dense, time_s):
     """Total angle of attack (deg) and altitude (ft) of the dense solution at ``time_s``."""
-    from trailblazer.motion import kernel_data as kernels
+    from trailblazer.motion import kernel_data
     from trailblazer.motion.engine_core import load
 
     t = np.atleast_1d(np.asarray(time_s, dtype=float))
     states = np.ascontiguousarray(dense(t).T.reshape(t.size, 13))
-    work = np.zeros((t.size, kernels.WORK_SIZE))
+    work = np.zeros((t.size, kernel_data.WORK_SIZE))
     bad = load().table(t, states, data, work)
     if bad >= 0:
         raise ValueError(f"the state at t = {t[bad]:.6g} s is outside the models of "
                          f"{sim.name!r} (kernel status)")
-    u, v, w = (work[:, kernels.W.UVW + k] for k in range(3))
-    return np.degrees(np.arctan2(np.hypot(v, w), u)), work[:, kernels.W.H] / FT
+    u, v, w = (work[:, kernel_data.W.UVW + k] for k in range(3))
+    return np.degrees(np.arctan2(np.hypot(v, w), u)), work[:, kernel_data.W.H] / FT
 
 
 def dense_envelope(result) -> dict:
@@ -114,13 +114,13 @@ def dense_envelope(result) -> dict:
     """
     from scipy.optimize import brentq
 
-    from trailblazer.motion import kernels
+    from trailblazer.motion import kernel_data
 
     dense, sim = result.dense, result.simulation
     if dense is None:
         raise ValueError("result has no dense solution: run simulate(sim, dense=True)")
-    data = kernels.pack(sim)
-    if kernels.is_external(data):
+    data = kernel_data.pack(sim)
+    if kernel_data.is_external(data):
         raise ValueError("dense_envelope needs models the kernel evaluates itself")
     t0, t1 = float(dense.t_min), float(dense.t_max)
     grid = np.asarray(dense.ts, dtype=float)

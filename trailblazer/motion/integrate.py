@@ -555,10 +555,11 @@ def simulate(sim: Simulation, progress=None, progress_interval_s: float = 1.0,
     """
     from trailblazer.motion import kernel_data
 
-    if sim.integrator.method == "DOP853" and not kernel_data.is_external(kernel_data.pack(sim)):
+    data = kernel_data.pack(sim)
+    if sim.integrator.method == "DOP853" and not kernel_data.is_external(data):
         from trailblazer.motion.stepping import fly_compiled
 
-        return fly_compiled(sim, progress, progress_interval_s, dense)
+        return fly_compiled(sim, progress, progress_interval_s, dense, data=data)
     from trailblazer.motion import kernels
 
     planet = sim.planet

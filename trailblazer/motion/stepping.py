@@ -47,9 +47,9 @@ class DenseSolution:
         return out[0] if np.ndim(t) == 0 else out.T
 
 
-def run_arrays(sim, dense):
+def run_arrays(sim, dense, data=None):
     """The run's settings and working arrays, as :func:`~trailblazer.motion.dop853.advance`
-    takes them."""
+    takes them (``data``: ``sim`` packed, when the caller has it)."""
     from trailblazer.motion.integrate import initial_state_vector, output_instants
 
     settings = sim.integrator
@@ -70,7 +70,8 @@ def run_arrays(sim, dense):
     return {
         "y": y, "yold": vec[0], "f": vec[1], "K": np.zeros((s.N_EXTENDED, 13)),
         "ynew": vec[2], "ytmp": vec[3], "atol": np.asarray(settings.atol_vector(), float),
-        "data": kernel_data.pack(sim), "ext": np.zeros(kernel_data.EXT_SIZE),
+        "data": kernel_data.pack(sim) if data is None else data,
+        "ext": np.zeros(kernel_data.EXT_SIZE),
         "work": np.zeros(kernel_data.WORK_SIZE), "g": np.zeros(s.N_EVENTS),
         "gnew": np.zeros(s.N_EVENTS), "t_eval": t_eval, "out_t": np.empty(t_eval.size),
         "out_y": np.empty((t_eval.size, 13)), "y_event": vec[4],
@@ -95,8 +96,10 @@ ADVANCE_ARGS = ("y", "yold", "f", "K", "ynew", "ytmp", "atol", "A", "B", "C", "E
 _TABLEAU: dict = {}
 
 
-def fly_compiled(sim, progress=None, progress_interval_s: float = 1.0, dense: bool = False):
-    """Fly ``sim`` on the compiled DOP853; as :func:`trailblazer.motion.integrate.simulate`.
+def fly_compiled(sim, progress=None, progress_interval_s: float = 1.0, dense: bool = False,
+                 data=None):
+    """Fly ``sim`` on the compiled DOP853; as :func:`trailblazer.motion.integrate.simulate`
+    (``data``: ``sim`` packed by :func:`~trailblazer.motion.kernel_data.pack`, if at hand).
 
     Raises
     ------
@@ -116,7 +119,7 @@ def fly_compiled(sim, progress=None, progress_interval_s: float = 1.0, dense: bo
     engine = load()
     if not _TABLEAU:
         _TABLEAU.update(coefficients())
-    a = run_arrays(sim, dense)
+    a = run_arrays(sim, dense, data)
     a.update(_TABLEAU)
     reals, ints, y, planet = a["reals"], a["ints"], a["y"], sim.planet
     if engine.start(y, a["f"], a["ytmp"], a["atol"], a["data"], a["ext"], a["work"], reals,
