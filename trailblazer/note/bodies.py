@@ -60,8 +60,10 @@ CONFIGURATIONS = ("body", "nozzle", "nozzle_antenna")
 #: Each configuration in words, as panel titles, captions and the ``|CA|`` orderings name it.
 CONFIGURATION_WORDS = {"body": "body alone", "nozzle": "with nozzle",
                        "nozzle_antenna": "with nozzle and antenna"}
-#: ``SCALES``, read on first access: ``"full"`` and the two wind-tunnel model scales as the
-#: note prints them (p. 4, rear sting and side/nose sting), e.g. ``body(model, SCALES[1])``.
+# ``SCALES``, read on first access (``__getattr__``): ``"full"`` and the two wind-tunnel
+# model scales as the note prints them (p. 4, rear sting and side/nose sting), e.g.
+# ``body(model, SCALES[1])``.
+
 #: Readings of the 19.8-deg boundary angle (``boundary_reading`` of the register).
 BOUNDARY_READINGS = ("axis", "cone")
 

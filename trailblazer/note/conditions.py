@@ -140,6 +140,9 @@ def tunnel_results(name: str, stagnation: tunnel.TunnelCondition) -> dict:
         ``static_temperature_K``, ``static_pressure_Pa`` and ``velocity_ft_s``.
     """
     check_choice("medium", name, MEDIA)
+    if stagnation.gas.name != name:
+        raise ValueError(f"tunnel_results: medium {name!r} but the stagnation state is of "
+                         f"{stagnation.gas.name!r}; give the condition of the same gas")
     laws = transport.AIR_LAWS if name == "air" else transport.HELIUM_LAWS
     accuracy = medium(name).mach_accuracy
     band = [stagnation.mach - accuracy, stagnation.mach + accuracy]

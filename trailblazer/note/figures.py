@@ -70,9 +70,14 @@ def dimension_line(ax, p0, p1, text, offset=(0.0, 0.0), note=None, note_offset=(
     return mid
 
 
-def _draw_sting(ax, model, mount, length, big_r, xcg, w):
-    """The schematic sting of one mount (their dimensions are lost); returns where the base
-    diameter is dimensioned, inches from the nose tip."""
+#: The callout of model 2's nose-sting angle to the nose centre line (Fig. 2(c)).
+NOSE_STING_ANGLE_KEY = "fig02c.angle_9deg"
+
+
+def _draw_sting(ax, model, mount, length, big_r, xcg, w, nose_angle_deg=0.0):
+    """The schematic sting of one mount (their dimensions are lost), the nose sting at
+    ``nose_angle_deg`` to the nose centre line; returns where the base diameter is
+    dimensioned, inches from the nose tip."""
     import matplotlib.pyplot as plt
 
     sting = dict(fc="0.6", ec="k", lw=0.6, zorder=3)
@@ -85,7 +90,7 @@ def _draw_sting(ax, model, mount, length, big_r, xcg, w):
                                    **sting))
         ax.text(xcg + 1.3 * w, -1.5 * big_r, "sting", fontsize=6, va="center")
         return 1.08 * length
-    tilt = 0.0 if model == "model1" else np.radians(bodies.MODEL2.half_angle_deg)
+    tilt = np.radians(nose_angle_deg)
     ell = 0.55 * length
     cx, cy = -ell * np.cos(tilt), -ell * np.sin(tilt)
     ax.add_patch(plt.Polygon([(0, -w), (0, w), (cx - w * np.sin(tilt), cy + w),
@@ -102,7 +107,7 @@ def _draw_sting(ax, model, mount, length, big_r, xcg, w):
     else:
         ax.plot([0, 1.2 * cx], [0, 0], "k-.", lw=0.5)
         ax.text(0.95 * cx, 0.3 * big_r,
-                f"sting {bodies.MODEL2.half_angle_deg:.2f} deg off\nnose centre line", fontsize=6,
+                f"sting {nose_angle_deg:.2f} deg off\nnose centre line", fontsize=6,
                 ha="center")
     return 1.08 * length
 
@@ -127,8 +132,8 @@ def model_drawing(ax, model, scale, mount, number, callouts):
     number : {"01", "02"}
         The figure's number, which names its callouts (``fig01a.c1531`` ...).
     callouts : dict
-        ``data/figure_callouts.csv`` by key (:func:`~trailblazer.note.data.load_values`),
-        inches.
+        ``data/figure_callouts.csv`` by key (:func:`~trailblazer.note.data.load_values`):
+        inches, and the nose-sting angle :data:`NOSE_STING_ANGLE_KEY` in degrees.
 
     Returns
     -------
@@ -145,7 +150,9 @@ def model_drawing(ax, model, scale, mount, number, callouts):
     note = {what: panel[k] for k, what in CALLOUT_READINGS.items() if k in panel}
     others = [v for k, v in panel.items() if k not in CALLOUT_READINGS]
     ax.fill(np.r_[x, x[::-1]], np.r_[r, -r[::-1]], fc="0.88", ec="k", lw=1.0, zorder=2)
-    x_diameter = _draw_sting(ax, model, mount, length, big_r, xcg, 0.09 * b.base_diameter)
+    nose_angle = callouts[NOSE_STING_ANGLE_KEY] if model == "model2" else 0.0
+    x_diameter = _draw_sting(ax, model, mount, length, big_r, xcg, 0.09 * b.base_diameter,
+                             nose_angle)
     # centre line and c.g.
     ax.plot([-0.1 * length, 1.1 * length], [0, 0], "k-.", lw=0.4, zorder=4)
     ax.plot(xcg, 0, marker="$\\oplus$", ms=10, color="k", zorder=5)

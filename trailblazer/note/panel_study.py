@@ -220,7 +220,9 @@ def onset_results(onset, *, extrapolated_deg: float, free_stream_bound_deg: floa
     free_stream_bound_deg : float
         The free-stream line past the base shoulder to the lip, deg.
     physical_boundary_deg : float
-        The note's physical boundary angle under the cone reading, deg.
+        The geometric angle at which the note's physical boundary (19.8 deg, measured from the
+        axis) lies when it is read from the cone surface instead (the "cone" reading of
+        ``physical_boundary_angle_deg``), deg; not a value the note prints.
 
     Returns
     -------

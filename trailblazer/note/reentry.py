@@ -371,8 +371,8 @@ def scenario_toml(model: str, theory: dict, *, cn_factor: float | None = None,
                     inputs.pitch_plane_velocity_ft_s])
     air = medium("air")
     bluntness = load_values("models")[f"{model}.bluntness"]
-    label = (f"model {model[-1]} (bluntness {bluntness:.3f}) with "
-             + {"model1": "nozzle and antenna", "model2": "nozzle"}[model])
+    label = (f"model {model[-1]} (bluntness {bluntness:.3f}) "
+             + bodies.CONFIGURATION_WORDS[CONFIGURATION_OF_MODEL[model]])
     readings = "\n".join(f"#   {name} = {reading}: {words}"
                          for name, reading, words in primary_readings(model))
     return f"""# Reentry of the Trailblazer II {label}, NASA TN D-2786 pp. 8-9.
