@@ -273,7 +273,7 @@ def test_unreadable_bytes(tmp_path, capsys, case, content, words):
     assert all(w in err for w in words), err
 
 
-def test_S52_S53_missing_file_and_directory(tmp_path, capsys):
+def test_missing_scenario_file_and_directory_are_refused(tmp_path, capsys):
     assert simulate_command(tmp_path / "nope" / "x.toml", tmp_path / "o.csv") == 2
     assert "x.toml: file not found" in capsys.readouterr().err
     assert simulate_command(tmp_path, tmp_path / "o.csv") == 2

@@ -112,6 +112,9 @@ def test_model_results_quote_the_slope_and_share_the_onset_between_gases():
     assert values["cn_slope"] == pytest.approx(float(d.CN[1]) / np.radians(0.5), rel=2e-3)
     # the helium grid stops at 56 deg: no interior maximum there, one in air
     assert entry["helium"]["alpha_cn_max_deg"] is None and values["alpha_cn_max"] > 56.0
+    step = float(np.diff(tables["air"].alpha_deg).max())
+    assert values["alpha_cn_max"] == pytest.approx(
+        float(tables["air"].alpha_deg[np.argmax(tables["air"].CN)]), abs=step)
     assert values["antenna_onset"] == 20.0 and values["antenna_onset_mesh"] == 21.0
     # the |CA| ordering near 180 deg, in the words of the notebook's text
     for a_end in ca_order_angles_deg():
@@ -120,4 +123,6 @@ def test_model_results_quote_the_slope_and_share_the_onset_between_gases():
     # from the start of the neutral range to 180 deg only the flat base is wetted: Cm = 0
     beyond = tables["air"].alpha_deg >= values["neutral_start"]
     assert 150.0 < values["neutral_start"] < 180.0
+    # closed form: cone and nose cap are both in Newtonian shadow from 180 deg - theta_c on
+    assert values["neutral_start"] == pytest.approx(180.0 - body.half_angle_deg, abs=step)
     assert np.abs(tables["air"].Cm[beyond]).max() < 1e-9

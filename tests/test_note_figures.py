@@ -54,6 +54,8 @@ def test_model_drawing_is_the_scaled_body_with_its_cg(ax, model, scale, mount, n
     cg_in = table1[f"{model}.cg_body_diameters"] * diameter_in
     assert f"c.g. {cg_in:.3f}" in _texts(ax)
     assert f"{diameter_in:.3f}" in _texts(ax)
+    if mount == "nose":     # Fig. 2(c)'s printed angle of the nose sting, 9.00 deg (OCR)
+        assert "sting 9.00 deg off\nnose centre line" in _texts(ax)
 
 
 def test_model_drawing_writes_the_surviving_callout_beside_its_dimension(ax):
@@ -153,6 +155,7 @@ def test_fig4_plate_has_one_panel_per_photograph_angle():
                  if fig4.shock_meets_body(panels[(panels.configuration == c)
                                                  & (panels.alpha_deg == a)])}
         assert meets and set(failed) == meets
+        assert meets == {("nozzle_antenna", 147.0)}
         assert fig.get_suptitle() == "plate"
     finally:
         plt.close(fig)

@@ -133,4 +133,13 @@ def test_fig11_axes_follow_the_given_q_range_and_floor():
     assert len(floor) == 1 and floor[0].get_label() == "end of the runs, 10 000 ft"
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
     assert "max total yaw, Cmq = -1" in labels and "dynamic pressure (Cmq of Table I)" in labels
+    # the plotted data are the given rows: the damped maximum at 6 deg and q at 5e3 on the top
+    # axis, both against the given altitudes
+    (maximum,) = [line for line in ax.get_lines() if line.get_label() == "max total yaw, Cmq = -1"]
+    np.testing.assert_array_equal(maximum.get_xdata(), 6.0)
+    np.testing.assert_array_equal(maximum.get_ydata(), h)
+    (q,) = [line for line in top.get_lines()
+            if line.get_label() == "dynamic pressure (Cmq of Table I)"]
+    np.testing.assert_array_equal(q.get_xdata(), 5e3)
+    np.testing.assert_array_equal(q.get_ydata(), h)
     plt.close(fig)

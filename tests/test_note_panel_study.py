@@ -33,6 +33,9 @@ def test_observed_order_approaches_the_leading_term():
     n = np.array([1e3, 2e3])
     h = 1.0 / n
     assert observed_order(n, h**2 + h**3) == pytest.approx(2.0, abs=1e-3)
+    # exactly: log2(e1 / e2) = 2 + log2((1 + h1) / (1 + h2)) for n2 = 2 n1
+    exact = 2.0 + np.log2((1.0 + h[0]) / (1.0 + h[1]))
+    assert observed_order(n, h**2 + h**3) == pytest.approx(exact, rel=1e-12)
 
 
 @pytest.mark.parametrize(("resolution", "error"), [([10, 10], [0.1, 0.05]), ([10, 20], [0.1, 0.0]),

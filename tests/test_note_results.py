@@ -111,10 +111,24 @@ def test_effect_sentence_words_follow_the_sign_of_the_change():
 
 
 def test_effect_sentence_of_the_note_law_quotes_the_computed_slope():
-    from trailblazer.note import law_study
+    import numpy as np
+
+    from trailblazer.aero.newtonian import PressureLaw, sphere_cone_coefficients
+    from trailblazer.note import bodies, conditions, law_study
 
     effect = law_study.law_effects("model1", "note")
     assert f"{effect['cn_slope_per_rad']:.4f}" in law_study.effect_sentence(effect)
+    # Independent: a one-sided difference of the exact sphere-cone theory at 0.5 deg
+    air = conditions.medium("air")
+    d = sphere_cone_coefficients(bodies.body("model1"), [0.0, 0.5],
+                                 law=PressureLaw.note(air.mach, air.gamma),
+                                 moment_center_x=bodies.moment_center_x("model1"))
+    assert effect["cn_slope_per_rad"] == pytest.approx(float(d.CN[1]) / np.radians(0.5),
+                                                       rel=2e-3)
+    # the note's law against itself changes nothing; the note's stated deficit (p. 7): 50 %
+    assert effect["cn_slope_change_percent"] == 0.0
+    assert effect["cn_deficit_explained_fraction"] == 0.0
+    assert effect["stated_cn_slope_below_theory"] == 0.50
 
 
 def _tunnel(name):
@@ -154,11 +168,26 @@ def test_tunnel_results_against_the_isentropic_closed_forms(name):
     note_re = load_values("test_conditions")[f"{name}.reynolds_per_ft"]
     assert out["reynolds_difference_percent_vs_note"] == pytest.approx(
         100 * (out["reynolds_per_ft"] / note_re - 1), rel=1e-12)
+    # against the note's stated Reynolds number (p. 4): within 5 % (air -4.2 %, helium +1.0 %
+    # with the default viscosity laws)
+    assert abs(out["reynolds_difference_percent_vs_note"]) < 5.0
+    if name == "air":     # Sutherland's law and R of air typed here, not read from the package
+        mu = 1.458e-6 * t ** 1.5 / (t + 110.4)
+        rho_air = p / (287.05 * t)
+        assert out["reynolds_per_ft"] == pytest.approx(
+            rho_air * out["velocity_ft_s"] * FT / mu * FT, rel=1e-12)
     # the default viscosity law is the first of the medium's laws
     first = next(iter(out["reynolds_per_ft_by_viscosity_law"].values()))
     assert first == pytest.approx(out["reynolds_per_ft"], rel=1e-12)
     assert (out["reynolds_per_ft_mach_band_by_viscosity_law"][
         next(iter(out["reynolds_per_ft_by_viscosity_law"]))] == pytest.approx([low, high]))
+
+
+def test_tunnel_results_refuses_a_condition_of_the_other_gas():
+    from trailblazer.note.conditions import tunnel_results
+
+    with pytest.raises(ValueError, match="medium 'helium' but the stagnation state is of 'air'"):
+        tunnel_results("helium", _tunnel("air")[1])
 
 
 def test_tunnel_results_reference_reynolds_is_rho_v_over_the_reference_viscosity():
