@@ -98,6 +98,15 @@ def test_the_file_gives_the_claims_page_and_confidence():
             assert row["page"] and row["confidence"] and row["note"]
 
 
+def test_the_statement_without_a_claim_keeps_its_own_page_and_confidence():
+    # the antenna is 'not exposed' on p. 9 (read); its made-up claim must say so, not carry
+    # the page and confidence of the template row it is built from
+    (free,) = [s for s in statements() if s.claim_id is None]
+    assert (free.page, free.confidence) == ("9", "read")
+    made = claim(free)
+    assert (made.id, made.page, made.confidence) == (free.key, "9", "read")
+
+
 def test_every_term_names_an_output_the_study_produces(produced):
     for s in statements():
         assert 1 <= len(s.terms) <= 2, s.key

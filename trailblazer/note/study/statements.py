@@ -79,7 +79,8 @@ class Statement:
     ``terms`` is a tuple of ``(source, model, damped, output)`` with source ``"run"``,
     ``"afterbody"`` or ``"point"`` (inputs of the point itself, :func:`.trajectories.point_outputs`;
     then ``damped`` is ignored); two terms mean first minus second. ``group`` is
-    ``"motion"``, ``"afterbody"`` or ``"point"``.
+    ``"motion"``, ``"afterbody"`` or ``"point"``. ``page`` and ``confidence`` are the
+    statement's provenance (its claim's, or its own for a statement without a claim).
     """
 
     key: str
@@ -87,7 +88,9 @@ class Statement:
     description: str
     unit: str
     terms: tuple
-    group: str = "motion"
+    group: str
+    page: str = ""
+    confidence: str = ""
 
 
 @functools.cache
@@ -189,7 +192,8 @@ def _statement(row: dict, where: str, claims: dict) -> Statement:
     elif not row["note"]:
         raise DataFileError(f"{where}, column 'note': a statement without a claim needs a "
                             f"note saying where it comes from and how it is judged")
-    return Statement(key, claim_id, description, unit, terms, group)
+    return Statement(key, claim_id, description, unit, terms, group, row["page"],
+                     row["confidence"])
 
 
 def load_statements(path: Path | str | None = None) -> tuple[Statement, ...]:
@@ -250,7 +254,8 @@ def claim(statement: Statement):
         return claims[statement.claim_id]
     template = _claims()["C62"]
     return replace(template, id=statement.key, statement=statement.description,
-                   note_value=0.0, tolerance=parse_tolerance("le:0"),
+                   page=statement.page, confidence=statement.confidence, note_value=0.0,
+                   tolerance=parse_tolerance("le:0"),
                    tolerance_reason="'will not become exposed' (p. 9): a bound, no slack")
 
 

@@ -65,7 +65,7 @@ def summary_table(result: dict) -> pd.DataFrame:
         lo, hi = e["accepted_interval"]
         rows.append({
             "statement (unit)": f"{s.description} ({s.unit})",
-            "claim": e["claim_id"] or "(p. 9)",
+            "claim": e["claim_id"] or f"(p. {s.page})",
             "accepted": f"{_fmt(lo)} to {_fmt(hi)}",
             "ours, primary": _fmt(e["primary_value"]),
             "ours, min": _fmt(e["min"]), "ours, max": _fmt(e["max"]),
